@@ -1,0 +1,75 @@
+"""Linear stability of the trim: eigenvalues, the Dutch-roll pair and the onset angle.
+
+The onset of wing rock is the alpha0 at which the Dutch-roll pair of the linearisation crosses the
+imaginary axis (a Hopf bifurcation); it is located by root finding on the real part, not read off
+a grid.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import sympy as sp
+from scipy.optimize import brentq
+
+from . import eom
+
+
+def jacobian_function(cubic: eom.CubicModel):
+    """alpha0 (rad) -> 6x6 Jacobian of Eq. 8 at the trim x = 0."""
+    f = cubic.first_order()
+    J = f.jacobian(eom.X).subs({s: 0 for s in eom.X})
+    return sp.lambdify(eom.a0, J, "numpy")
+
+
+def dutch_roll(eigenvalues: np.ndarray, lateral_eigenvalues: np.ndarray) -> complex:
+    """The Dutch-roll eigenvalue (positive imaginary part): the fastest oscillatory lateral root."""
+    osc = [lam for lam in lateral_eigenvalues if lam.imag > 1e-9]
+    if not osc:
+        raise ValueError(f"no oscillatory lateral eigenvalue among {lateral_eigenvalues}")
+    return max(osc, key=lambda lam: lam.imag)
+
+
+class Linearisation:
+    """Eigen-analysis of Eq. 8 at any alpha0 (degrees)."""
+
+    def __init__(self, cubic: eom.CubicModel):
+        self._J = jacobian_function(cubic)
+        lin = cubic.linear()
+        self._named = {n: sp.lambdify(eom.a0, e) for n, e in lin.items()}
+
+    def matrix(self, alpha0_deg: float) -> np.ndarray:
+        return np.asarray(self._J(math.radians(alpha0_deg)), dtype=float)
+
+    def eigenvalues(self, alpha0_deg: float) -> np.ndarray:
+        lam = np.linalg.eigvals(self.matrix(alpha0_deg))
+        return lam[np.lexsort((lam.imag, lam.real))]
+
+    def dutch_roll(self, alpha0_deg: float) -> complex:
+        J = self.matrix(alpha0_deg)
+        lateral = [0, 1, 3, 4]  # beta, phi, beta', phi': the lateral block (decoupled at linear order)
+        return dutch_roll(np.linalg.eigvals(J), np.linalg.eigvals(J[np.ix_(lateral, lateral)]))
+
+    def coefficient(self, name: str, alpha0_deg: float) -> float:
+        return float(self._named[name](math.radians(alpha0_deg)))
+
+    def omega1(self, alpha0_deg: float) -> float:
+        """Eq. 8: omega1 = sqrt(coefficient of -beta in the beta equation) (rad/s)."""
+        return math.sqrt(self.coefficient("omega1^2", alpha0_deg))
+
+    def Omega(self, alpha0_deg: float) -> float:
+        """Eq. 8: Omega = sqrt(coefficient of -theta in the theta equation) (rad/s)."""
+        return math.sqrt(self.coefficient("Omega^2", alpha0_deg))
+
+    def onset(self, lo_deg: float, hi_deg: float, n_scan: int = 81) -> float:
+        """alpha0 (deg) where Re(Dutch roll) changes sign from negative to positive in [lo, hi].
+
+        A coarse scan brackets the first crossing; brentq refines it to 1e-10 deg.
+        """
+        grid = np.linspace(lo_deg, hi_deg, n_scan)
+        re = [self.dutch_roll(a).real for a in grid]
+        for a, b, fa, fb in zip(grid, grid[1:], re, re[1:]):
+            if fa < 0 <= fb:
+                return brentq(lambda x: self.dutch_roll(x).real, a, b, xtol=1e-10)
+        raise ValueError(f"the Dutch-roll pair does not cross the imaginary axis in [{lo_deg}, {hi_deg}] deg")

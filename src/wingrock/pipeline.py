@@ -1,0 +1,123 @@
+"""Glue between Snakemake and the package: configuration checks, logging, JSON output.
+
+Every workflow script is a thin ``main(snakemake)`` run through :func:`run_step`, which sends the
+log to the rule's ``log:`` file and turns a known input error into one clear line (file, line,
+value) instead of a traceback.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+from .aircraft import AircraftDataError
+
+log = logging.getLogger("wingrock")
+
+
+class ConfigError(ValueError):
+    """A configuration value the schema rejects; the message names file, line and value."""
+
+
+def _line_of(config_path: Path, keys) -> int | None:
+    """1-based line of the YAML node at ``keys`` in ``config_path`` (None when absent)."""
+    try:
+        node = yaml.compose(config_path.read_text(encoding="utf-8"))
+    except (OSError, yaml.YAMLError):
+        return None
+    line = None
+    for key in keys:
+        if isinstance(node, yaml.MappingNode):
+            match = [v for k, v in node.value if k.value == str(key)]
+            if not match:
+                return line
+            node = match[0]
+        elif isinstance(node, yaml.SequenceNode) and isinstance(key, int) and key < len(node.value):
+            node = node.value[key]
+        else:
+            return line
+        line = node.start_mark.line + 1
+    return line
+
+
+def config_location(config_path: str | os.PathLike, keys) -> str:
+    """``file:line`` of the key path in the configuration file, or a note that it came from --config."""
+    line = _line_of(Path(config_path), keys)
+    return f"{config_path}:{line}" if line else f"{config_path} (or --config)"
+
+
+def check_config(config: dict, schema_path: str | os.PathLike, config_path: str | os.PathLike) -> None:
+    """Validate ``config`` against the JSON schema (YAML file); raise :class:`ConfigError`.
+
+    The message names the configuration file and line of the offending key (or says it came from
+    ``--config`` on the command line), the key path and the value.
+    """
+    schema = yaml.safe_load(Path(schema_path).read_text(encoding="utf-8"))
+    errors = sorted(jsonschema.Draft202012Validator(schema).iter_errors(config), key=lambda e: list(e.path))
+    if not errors:
+        return
+    err = errors[0]
+    keys = list(err.absolute_path)
+    if err.validator == "additionalProperties":
+        extra = sorted(set(err.instance) - set(err.schema.get("properties", {})))
+        keys = keys + extra[:1]
+    where = config_location(config_path, keys)
+    key = ".".join(str(k) for k in keys) or "<top level>"
+    raise ConfigError(f"{where}: config key '{key}': {err.message}")
+
+
+def write_json(data, path: str | os.PathLike) -> None:
+    """Sorted, indented JSON written atomically; floats rounded to 12 significant digits."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            json.dump(_round(data), fh, indent=1, sort_keys=True, allow_nan=False)
+            fh.write("\n")
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
+def _round(obj):
+    if isinstance(obj, float):
+        return float(f"{obj:.12g}") if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {str(k): _round(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_round(v) for v in obj]
+    return obj
+
+
+def read_json(path: str | os.PathLike):
+    return json.loads(Path(path).read_text(encoding="utf-8"))
+
+
+def angle_key(alpha0_deg: float) -> str:
+    """Summary key of an angle of attack: one decimal ("29.1", "31.0")."""
+    return f"{alpha0_deg:.1f}"
+
+
+def run_step(main, snakemake) -> None:
+    """Run ``main(snakemake)`` with logging to the rule's log file and clean input errors."""
+    handlers = [logging.StreamHandler(sys.stderr)]
+    if snakemake.log:
+        Path(snakemake.log[0]).parent.mkdir(parents=True, exist_ok=True)
+        handlers.append(logging.FileHandler(snakemake.log[0], mode="w", encoding="utf-8"))
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(levelname)s %(message)s",
+                        handlers=handlers, force=True)
+    try:
+        main(snakemake)
+    except (AircraftDataError, ConfigError) as err:
+        log.error("%s", err)
+        sys.exit(1)

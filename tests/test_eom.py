@@ -1,0 +1,120 @@
+"""Eq. 8 against the full nonlinear model, parity, kinematics and the truncation engine."""
+
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from wingrock import aircraft, eom, series
+from wingrock.linear import Linearisation
+
+DATA = __import__("pathlib").Path(__file__).resolve().parents[1] / "data" / "generic_fighter.txt"
+ANGLES = (29.1, 31.0)
+
+
+@pytest.fixture(scope="module", params=["R1", "R2"])
+def models(request):
+    ac = aircraft.parse(DATA, request.param)
+    return ac, eom.derive_cubic(ac), eom.full_model(ac)
+
+
+def _numeric(exprs, states, alpha0_deg):
+    return sp.lambdify(states, [e.subs(eom.a0, math.radians(alpha0_deg)) for e in exprs], "numpy")
+
+
+def _x_of_y(ac, alpha0_deg):
+    """x = (beta, phi, theta, beta', phi', theta') as a numeric function of y = (beta, phi, theta, p, q, r)."""
+    f = eom.full_model(ac)
+    return _numeric([*eom.Y[:3], *f[:3]], eom.Y, alpha0_deg)
+
+
+@pytest.mark.parametrize("alpha0_deg", ANGLES)
+def test_jacobian_equals_finite_difference_of_full_model(models, alpha0_deg):
+    ac, cubic, full = models
+    J_cubic = Linearisation(cubic).matrix(alpha0_deg)
+    f = _numeric(list(full), eom.Y, alpha0_deg)
+    to_x = _x_of_y(ac, alpha0_deg)
+    h = 1e-6
+    eye = np.eye(6)
+    J_y = np.column_stack([(np.array(f(*(h * e))) - np.array(f(*(-h * e)))) / (2 * h) for e in eye])
+    T = np.column_stack([(np.array(to_x(*(h * e))) - np.array(to_x(*(-h * e)))) / (2 * h) for e in eye])
+    J_full = T @ J_y @ np.linalg.inv(T)
+    np.testing.assert_allclose(J_cubic, J_full, rtol=1e-6, atol=1e-7 * np.abs(J_full).max())
+
+
+def test_cubic_error_scales_as_fourth_power(models):
+    ac, cubic, _ = models
+    x = np.array([0.04, 0.08, 0.02, 0.2, 0.4, 0.1])
+    for alpha0_deg in ANGLES:
+        fc = _numeric(cubic.rhs(), eom.X, alpha0_deg)
+        ff = _numeric(eom.cubic_from_full(ac), eom.X, alpha0_deg)
+        errs = [np.abs(np.subtract(fc(*(s * x)), ff(*(s * x)))).max() for s in (1, 0.5, 0.25)]
+        ratios = [errs[0] / errs[1], errs[1] / errs[2]]
+        assert all(13 < r < 19 for r in ratios), (errs, ratios)  # 2^4 = 16; 2^3 = 8 would fail
+
+
+def test_paper_small_angle_kinematics_is_third_order_inconsistent(models):
+    """With Eq. 2 literally the linear part is unchanged but the cubic error is O(|x|^3)."""
+    ac, cubic, _ = models
+    paper = eom.derive_cubic(ac, "eq2")
+    assert all(sp.simplify(paper.linear()[n] - cubic.linear()[n]) == 0 for n in cubic.linear())
+    fc = _numeric(paper.rhs(), eom.X, 31.0)
+    ff = _numeric(eom.cubic_from_full(ac), eom.X, 31.0)
+    x = np.array([0.04, 0.08, 0.02, 0.2, 0.4, 0.1])
+    errs = [np.abs(np.subtract(fc(*(s * x)), ff(*(s * x)))).max() for s in (0.5, 0.25)]
+    assert 6 < errs[0] / errs[1] < 10
+
+
+def test_eq2_is_the_second_order_form_of_the_exact_kinematics():
+    psid, exact = eom.body_rates("exact")
+    _, small = eom.body_rates("eq2")
+    angles = (eom.phi, eom.theta, eom.phid, eom.thetad, psid)
+    for e, s in zip(exact, small):
+        assert sp.expand(series.truncate(e, angles, 2) - s) == 0
+
+
+def test_parity_of_every_equation(models):
+    _, cubic, _ = models
+    rhs = dict(zip(eom.EQUATIONS, cubic.rhs()))
+    assert eom.parity(rhs["beta"]) == {1}
+    assert eom.parity(rhs["phi"]) == {1}
+    assert eom.parity(rhs["theta"]) == {0}
+
+
+def test_every_term_has_a_paper_name(models):
+    _, cubic, _ = models
+    linear = {(e, m) for e, m, _ in eom.LINEAR_NAMES.values()}
+    for e, terms in cubic.terms.items():
+        for m in terms:
+            assert (e, m) in eom.TERM_NAMES or (e, m) in linear, (e, m)
+    assert len(set(eom.TERM_NAMES.values())) == 40 + 40 + 37
+
+
+def test_lagrange_equals_euler_symbolically_at_linear_order(models):
+    """Linear pitch equation: theta'' = (M_alpha theta + (M_q + M_alphadot) theta') / Iyy, exactly."""
+    ac, cubic, _ = models
+    k = eom.Constants.of(ac)
+    syms = {s: sp.Symbol(s) for s in aircraft.SYMBOLS}
+    cm = ac.moment_expr("C_m", syms)
+    zero = {s: 0 for s in syms.values()}
+    m_alpha = cm.diff(syms["alpha"]).subs(zero)
+    m_q = (cm.diff(syms["q"]) + cm.diff(syms["alphadot"])).subs(zero) * k.c2V
+    assert sp.simplify(cubic.coefficient("theta", eom.theta) - k.qSc * m_alpha / k.Iyy) == 0
+    assert sp.simplify(cubic.coefficient("theta", eom.thetad) - k.qSc * m_q / k.Iyy) == 0
+
+
+def test_serialisation_round_trip(models):
+    ac, cubic, _ = models
+    again = eom.from_dict(eom.to_dict(cubic, ac.reading))
+    for e in eom.EQUATIONS:
+        assert again.terms[e].keys() == cubic.terms[e].keys()
+        assert all(sp.simplify(again.terms[e][m] - c) == 0 for m, c in cubic.terms[e].items())
+
+
+def test_taylor_matches_sympy_series():
+    x, y, a = sp.symbols("x y a")
+    expr = sp.sin(a + x) / (sp.cos(a) + y * x + sp.tan(y)) + (1 + x) ** sp.Rational(1, 2)
+    t = sp.symbols("t")
+    ref = sp.series(expr.subs({x: t * x, y: t * y}), t, 0, 4).removeO().subs(t, 1)
+    assert sp.simplify(series.truncate(expr, (x, y), 3) - ref) == 0

@@ -1,0 +1,16 @@
+# results/summary.json: the contract later steps extend; one part file per step, merged here.
+
+SUMMARY_PARTS = ["results/eom/{reading}/linear.json"]
+
+
+rule write_summary:
+    input:
+        expand(SUMMARY_PARTS, reading=config["reading"]),
+    output:
+        "results/summary.json",
+    params:
+        reading=config["reading"],
+    log:
+        "results/logs/write_summary.log",
+    script:
+        "../scripts/write_summary.py"

@@ -1,0 +1,22 @@
+"""Rule write_summary: merge the summary parts of every step into results/summary.json."""
+from wingrock.pipeline import read_json, run_step, write_json
+
+
+def merge(into: dict, part: dict) -> dict:
+    """Deep merge: nested dicts are merged key by key, anything else is set."""
+    for key, value in part.items():
+        if isinstance(value, dict) and isinstance(into.get(key), dict):
+            merge(into[key], value)
+        else:
+            into[key] = value
+    return into
+
+
+def main(sm):
+    summary = {"reading": sm.params.reading}
+    for path in sm.input:
+        merge(summary, read_json(path))
+    write_json(summary, sm.output[0])
+
+
+run_step(main, snakemake)  # noqa: F821 - injected by Snakemake
