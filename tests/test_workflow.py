@@ -58,3 +58,20 @@ def test_snakemake_stops_on_a_bad_config_with_the_message(tmp_path):
                          cwd=ROOT, capture_output=True, text=True)
     assert out.returncode != 0
     assert "config key 'kinematics'" in out.stderr + out.stdout
+
+
+def test_failed_parse_leaves_no_output_and_names_the_line(tmp_path):
+    good = (ROOT / "data" / "generic_fighter.txt").read_text(encoding="utf-8")
+    bad = tmp_path / "bad_fighter.txt"
+    bad.write_text(good.replace("0.4            beta^3", "0.4            beta^2"), encoding="utf-8")
+    line = next(i for i, t in enumerate(bad.read_text().splitlines(), 1) if "beta^2    " in t and "0.4" in t)
+    for name in ("workflow", "config", "Snakefile"):
+        (tmp_path / name).symlink_to(ROOT / name)
+    cmd = [sys.executable, "-m", "snakemake", "-c1", "results/aircraft/R1.json", "--config", f"aircraft={bad}"]
+    out = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True)
+    assert out.returncode != 0
+    message = (tmp_path / "results" / "logs" / "parse_appendix" / "R1.log").read_text()
+    assert f"{bad}:{line}: symmetry violation" in message
+    assert f"{bad}:{line}: symmetry violation" in out.stderr
+    assert not (tmp_path / "results" / "aircraft" / "R1.json").exists()
+    assert not list((tmp_path / "results" / "aircraft").glob(".*.tmp"))
