@@ -14,6 +14,7 @@ wildcard_constraints:
     reading="[A-Za-z0-9_]+",
 
 include: "workflow/rules/eom.smk"
+include: "workflow/rules/analysis.smk"
 include: "workflow/rules/summary.smk"
 
 
@@ -21,3 +22,4 @@ rule all:
     input:
         "results/summary.json",
         expand("results/eom/{reading}/coefficients.{ext}", reading=config["readings"], ext=("csv", "md")),
+        expand("results/analysis/{reading}/{name}", reading=config["readings"], name=("parameters.csv", "formulas.md")),

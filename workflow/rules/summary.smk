@@ -1,6 +1,6 @@
 # results/summary.json: the contract later steps extend; one part file per step, merged here.
 
-SUMMARY_PARTS = ["results/eom/{reading}/linear.json"]
+SUMMARY_PARTS = ["results/eom/{reading}/linear.json", "results/analysis/{reading}/summary.json"]
 
 
 rule write_summary:

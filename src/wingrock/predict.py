@@ -1,0 +1,80 @@
+"""Analytical predictions for one aircraft, and their independent numerical checks.
+
+This is the entry point for a dynamicist with their own aircraft file: :class:`Predictor` gives the
+MTS parameters (mu, p1, ..., c2) at any alpha0, the onset angle (root of mu), the steady wing-rock
+amplitude and frequency (Eq. 49-50), and two checks that share no algebra with the MTS engine: mu
+against twice the real part of the Dutch-roll eigenvalue, and p1 against the first Lyapunov
+coefficient of the full nonlinear model at the Hopf point (Kuznetsov's normal-form formula).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import sympy as sp
+from scipy.optimize import brentq
+
+from . import analytic, bifurcation, eom, mts
+from .aircraft import Aircraft
+from .linear import Linearisation
+
+#: Columns of results/analysis/<reading>/parameters.csv after alpha0_deg.
+COLUMNS = ("mu", "p1", "p2", "p3", "p4", "p5", "nu", "q1", "q2", "q3", "q4", "q5", "omega1", "Omega",
+           "omega2", "u1", "vartheta", "c2", "m0", "m1", "m2")
+
+
+class Predictor:
+    """MTS predictions of Eqs. 20-60 evaluated with an aircraft's Eq. 8 coefficients."""
+
+    def __init__(self, ac: Aircraft, cubic: eom.CubicModel, amp: mts.AmplitudeEquations | None = None):
+        self.aircraft, self.cubic = ac, cubic
+        amp = amp or mts.eq10_amplitude_equations()
+        formulas = {n: amp.explicit(getattr(amp, n)) for n in COLUMNS if n not in ("omega1", "Omega")}
+        names = sorted({s.name for e in formulas.values() for s in e.free_symbols})
+        self._args = names
+        self._formulas = {n: sp.lambdify([sp.Symbol(a) for a in names],
+                                         e.xreplace({s: sp.Symbol(s.name) for s in e.free_symbols}), "math")
+                          for n, e in formulas.items()}
+        self._coefficients = eom.named_functions(cubic)
+        self.linear = Linearisation(cubic)
+
+    def coefficients(self, alpha0_deg: float) -> dict[str, float]:
+        """Eq. 8 coefficients under their paper names at alpha0."""
+        a = math.radians(alpha0_deg)
+        return {n: f(a) for n, f in self._coefficients.items()}
+
+    def parameters(self, alpha0_deg: float) -> dict[str, float]:
+        """mu, p1..p5, nu, q1..q5, omega1, Omega, omega2, u1, vartheta, c2, m0..m2 and kappa1."""
+        c = self.coefficients(alpha0_deg)
+        args = [c[a] for a in self._args]
+        out = {n: float(f(*args)) for n, f in self._formulas.items()}
+        out.update(omega1=c["omega1"], Omega=c["Omega"], kappa1=c["kappa1"])
+        return out
+
+    def onset_mu(self, lo_deg: float | None = None, hi_deg: float | None = None, n_scan: int = 81) -> float:
+        """alpha0 (deg) where mu changes sign from negative to positive (brentq to 1e-10 deg)."""
+        lo = self.aircraft.validity["alpha0_min"] if lo_deg is None else lo_deg
+        hi = self.aircraft.validity["alpha0_max"] if hi_deg is None else hi_deg
+        mu = lambda a: self.parameters(a)["mu"]  # noqa: E731
+        grid = np.linspace(lo, hi, n_scan)
+        values = [mu(a) for a in grid]
+        for a, b, fa, fb in zip(grid, grid[1:], values, values[1:]):
+            if fa < 0 <= fb:
+                return brentq(mu, a, b, xtol=1e-10)
+        raise ValueError(f"mu does not change sign from - to + in [{lo}, {hi}] deg")
+
+    def steady(self, alpha0_deg: float) -> analytic.Steady:
+        """Eq. 49-50 at alpha0."""
+        return analytic.steady_state(self.parameters(alpha0_deg))
+
+    def p1_lyapunov(self, alpha0_deg: float) -> float:
+        """p1 from Kuznetsov's first Lyapunov coefficient of the full model at alpha0.
+
+        Put in the paper's normalisation (r' = mu/2 r + p1 r^3 for the beta amplitude) by
+        :func:`wingrock.bifurcation.p1_from_l1`. Meaningful at the Hopf point.
+        """
+        full = eom.full_model(self.aircraft).subs(eom.a0, math.radians(alpha0_deg))
+        A, B, C = bifurcation.derivative_tensors(list(full), eom.Y)
+        hopf = bifurcation.first_lyapunov_coefficient(A, B, C, omega_guess=self.linear.omega1(alpha0_deg))
+        return bifurcation.p1_from_l1(hopf, index=eom.Y.index(eom.beta))

@@ -1,0 +1,15 @@
+"""Rule derive_mts: the MTS amplitude equations of Eq. 10 with symbolic coefficients (Sec. III.A)."""
+import time
+
+from wingrock import mts
+from wingrock.pipeline import log, run_step, write_json
+
+
+def main(sm):
+    start = time.perf_counter()
+    amp = mts.eq10_amplitude_equations()
+    log.info("MTS amplitude equations derived in %.1f s", time.perf_counter() - start)
+    write_json(amp.to_dict(), sm.output.json)
+
+
+run_step(main, snakemake)  # noqa: F821 - injected by Snakemake
