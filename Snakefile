@@ -17,9 +17,23 @@ include: "workflow/rules/eom.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/summary.smk"
 
+# One papermill-executed notebook per figure (workflow/rules/notebooks.smk): extra inputs and parameters.
+R = config["reading"]
+ANALYSIS = {"parameters_csv": f"results/analysis/{R}/parameters.csv"}
+FIGURE_NOTEBOOKS = {
+    "fig2": {"data": list(ANALYSIS.values()), "params": {"reading": R, "alpha0_deg": 31.0, **ANALYSIS}},
+    "fig3": {"data": list(ANALYSIS.values()), "params": {"reading": R, "alpha0_deg": 31.0, **ANALYSIS}},
+    "fig4": {"data": [*ANALYSIS.values(), f"results/analysis/{R}/summary.json"],
+             "params": {"reading": R, **ANALYSIS, "analysis_json": f"results/analysis/{R}/summary.json"}},
+}
+
+
+include: "workflow/rules/notebooks.smk"
+
 
 rule all:
     input:
         "results/summary.json",
+        expand("results/figures/{name}.{ext}", name=FIGURE_NOTEBOOKS, ext=("png", "pdf", "csv")),
         expand("results/eom/{reading}/coefficients.{ext}", reading=config["readings"], ext=("csv", "md")),
         expand("results/analysis/{reading}/{name}", reading=config["readings"], name=("parameters.csv", "formulas.md")),

@@ -13,6 +13,11 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402 - after selecting the Agg backend
+import numpy as np  # noqa: E402
+
+from . import paper  # noqa: E402
+from .bifurcation import branches  # noqa: E402
 
 STYLE = {
     "figure.figsize": (6.0, 4.0),
@@ -75,3 +80,90 @@ def save_figure(fig, stem):
         fig.savefig(png, format="png", metadata=PNG_METADATA)
         fig.savefig(pdf, format="pdf", metadata=PDF_METADATA)
     return png, pdf
+
+
+# --- data files --------------------------------------------------------------------------------
+
+def read_table(path):
+    """A CSV with a header row as {column: float array} (empty cells become nan)."""
+    data = np.genfromtxt(path, delimiter=",", names=True, dtype=float, encoding="utf-8")
+    return {name: np.atleast_1d(data[name]) for name in data.dtype.names}
+
+
+def write_table(path, columns):
+    """Write {column: 1-D array} as CSV with 12 significant digits (the data behind a figure)."""
+    names = list(columns)
+    arrays = [np.asarray(columns[n], dtype=float) for n in names]
+    n = max(len(a) for a in arrays)
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(",".join(names) + "\n")
+        for i in range(n):
+            fh.write(",".join(f"{a[i]:.12g}" if i < len(a) and np.isfinite(a[i]) else "" for a in arrays) + "\n")
+
+
+# --- the paper's figures -------------------------------------------------------------------------
+
+def _branch_plot(ax, brs, xlabel, ylabel):
+    for br in brs:
+        for stable, style in ((True, "-"), (False, "--")):
+            y = [a if s == stable else float("nan") for a, s in zip(br.amplitude, br.stable)]
+            ax.plot(br.parameter, y, style, color="k",
+                    label=f"{br.name}, {'stable' if stable else 'unstable'}")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+
+
+def fig2(vartheta_range, c2, alpha0_deg):
+    """Fig. 2: equilibria of the A3 equation (Eq. 37) against vartheta for the aircraft's c2."""
+    s = np.union1d(np.linspace(*vartheta_range, 400), [0.0])  # the bifurcation point on the grid
+    brs = branches(c2 / 8, s)
+    fig, ax = plt.subplots()
+    _branch_plot(ax, brs, r"$\vartheta$ (1/s)", r"$A_3$ (rad)")
+    ax.set_title(rf"Fig. 2: $A_3$ equation, $\hat c_2$ = {c2:.4g} ($\alpha_0$ = {alpha0_deg:.1f} deg)")
+    ax.set_ylim(bottom=-0.02)
+    ax.legend()
+    table = {"vartheta": s, "A3_trivial": brs[0].amplitude, "trivial_stable": brs[0].stable.astype(float),
+             "A3_cycle": _on_grid(s, brs[1]), "cycle_stable": _on_grid(s, brs[1], "stable")}
+    return fig, table
+
+
+def _on_grid(s, branch, field="amplitude"):
+    out = np.full_like(s, np.nan)
+    idx = np.searchsorted(s, branch.parameter)
+    out[idx] = getattr(branch, field)
+    return out
+
+
+def fig3(mu_range, p1, alpha0_deg):
+    """Fig. 3: A1 against mu for p1 > 0 (a) and p1 < 0 (b), with |p1| of the aircraft."""
+    s = np.union1d(np.linspace(*mu_range, 400), [0.0])  # the bifurcation point on the grid
+    fig, axes = plt.subplots(1, 2, figsize=(8.0, 3.6), sharey=True)
+    table = {"mu": s}
+    for ax, sign, tag in zip(axes, (1, -1), "ab"):
+        b = sign * abs(p1)
+        brs = branches(b, s)
+        _branch_plot(ax, brs, r"$\mu$ (1/s)", r"$A_1$ (rad)")
+        ax.set_title(f"{tag}) $p_1$ = {b:.4g}")
+        table[f"A1_{tag}"] = _on_grid(s, brs[1])
+        table[f"stable_{tag}"] = _on_grid(s, brs[1], "stable")
+    axes[0].set_ylim(-0.02, 0.45)
+    axes[1].legend(fontsize=7)
+    fig.suptitle(rf"Fig. 3: bifurcation of $A_1$ (|$p_1$| at $\alpha_0$ = {alpha0_deg:.1f} deg)")
+    return fig, table
+
+
+def fig4(parameters, onset_deg):
+    """Fig. 4: mu and p1 against alpha0, with the onset (root of mu) marked beside the paper's."""
+    a = parameters["alpha0_deg"]
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(6.0, 5.0))
+    top.plot(a, parameters["mu"], "k")
+    top.axhline(0, color="0.5", lw=0.8)
+    top.axvline(onset_deg, color="C3", ls=":", label=rf"$\mu$ = 0 at {onset_deg:.2f} deg (paper {paper.ONSET_DEG:.2f})")
+    top.set_ylabel(r"$\mu$ (1/s)")
+    top.legend()
+    bottom.plot(a, parameters["p1"], "k")
+    bottom.axvline(onset_deg, color="C3", ls=":")
+    bottom.set_ylabel(r"$p_1$ (1/(s rad$^2$))")
+    bottom.set_xlabel(r"$\alpha_0$ (deg)")
+    top.set_title(r"Fig. 4: variation of $\mu$ and $p_1$ with $\alpha_0$")
+    return fig, {"alpha0_deg": a, "mu": parameters["mu"], "p1": parameters["p1"]}
