@@ -1,0 +1,237 @@
+"""AUTO continuation (wingrock.continuation) against closed forms and simulation."""
+
+import csv
+import math
+import os
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.integrate import solve_ivp
+
+from wingrock import continuation as C
+
+C0 = 0.5  # radians: Hopf point of the test systems (28.6479 deg)
+ALPHA_RANGE = (20.0, 40.0)
+ORBIT_RANGE = (20.0, 36.0)
+
+
+def hopf_normal_form(sign=-1):
+    """x' = mu x - y + sign x r^2, y' = x + mu y + sign y r^2, mu = alpha0 - C0."""
+    x, y, a = sp.symbols("x y alpha0")
+    mu = a - C0
+    r2 = x**2 + y**2
+    return [x, y], [mu * x - y + sign * x * r2, x + mu * y + sign * y * r2], a
+
+
+@pytest.fixture(scope="module")
+def supercritical():
+    return C.hopf_continuation(*hopf_normal_form(-1), ALPHA_RANGE, ORBIT_RANGE)
+
+
+@pytest.fixture(scope="module")
+def subcritical():
+    return C.hopf_continuation(*hopf_normal_form(+1), ALPHA_RANGE, ORBIT_RANGE)
+
+
+def mu_of(result):
+    return np.radians(result.alpha0_deg) - C0
+
+
+# -- .ode generation ----------------------------------------------------------------
+
+
+def test_ode_text_long_expression_matches_sympy(tmp_path):
+    """A 6-state field with hundreds of 17-digit terms is split into short
+    lines and XPPAUT evaluates it exactly as sympy does."""
+    import xpplab
+
+    xs = sp.symbols("b p t bd pd td")
+    a = sp.Symbol("alpha0")
+    rng = np.random.default_rng(1)
+    monomials = sorted(sp.itermonomials(xs, 3, 1), key=sp.default_sort_key)
+    rhs = [sum(float(c) * m for c, m in zip(rng.normal(size=len(monomials)), monomials))
+           * (1 + sp.sin(a) * sp.cos(a)) + sp.tan(a) * xs[i] for i in range(6)]
+    text = C.xpp_ode_text(xs, rhs, a, parameter_value=0.4)
+    assert len(monomials) == 83
+    assert max(len(line) for line in text.splitlines()) <= C.MAX_LINE
+    path = tmp_path / "long.ode"
+    path.write_text(text)
+    f = sp.lambdify([xs, a], rhs, "numpy")
+    with xpplab.Model(path) as m:
+        for value in (0.4, 0.6):
+            m.set(p0=value)
+            for _ in range(3):
+                x = rng.uniform(-1, 1, 6)
+                ref = np.array(f(x, value))
+                assert np.allclose(m.rhs(x), ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
+
+
+def test_ode_text_numbers_round_trip(tmp_path):
+    """Floats reach XPPAUT as the same doubles (repr precision)."""
+    import xpplab
+
+    x, a = sp.symbols("x alpha0")
+    c = 0.1 + 0.2  # 0.30000000000000004
+    path = tmp_path / "num.ode"
+    path.write_text(C.xpp_ode_text([x], [sp.Float(c, 17) + 0 * x], a))
+    with xpplab.Model(path) as m:
+        assert m.rhs([0.0])[0] == c
+
+
+def test_ode_text_rejects_free_symbols():
+    x, a, k = sp.symbols("x alpha0 k")
+    with pytest.raises(ValueError, match="k"):
+        C.xpp_ode_text([x], [k * x], a)
+
+
+# -- (a) Hopf normal form: closed forms -----------------------------------------------
+
+
+def test_normal_form_hopf_location(supercritical):
+    assert len(supercritical.hopf) == 1
+    h = supercritical.hopf[0]
+    assert h.alpha0 == pytest.approx(C0, abs=1e-7)
+    assert h.alpha0_deg == pytest.approx(math.degrees(C0), abs=1e-5)
+    assert h.stable_before
+
+
+def test_normal_form_amplitude_and_period(supercritical):
+    r = supercritical
+    mu = mu_of(r)
+    assert mu.min() > 0 and r.alpha0_deg.max() >= ORBIT_RANGE[1]
+    assert len(r.alpha0_deg) > 20
+    for s in ("x", "y"):
+        np.testing.assert_allclose(r.amplitude[s], np.sqrt(mu), rtol=1e-5)
+        np.testing.assert_allclose(r.mean[s], 0.0, atol=1e-10)
+    np.testing.assert_allclose(r.period, 2 * np.pi, rtol=1e-9)
+
+
+# -- (b) stability from the Floquet multipliers ------------------------------------
+
+
+def nontrivial_multiplier(result):
+    """The multiplier farthest from the trivial one (1)."""
+    m = result.multipliers
+    return m[np.arange(len(m)), np.abs(m - 1).argmax(axis=1)]
+
+
+def test_supercritical_orbits_stable(supercritical):
+    r = supercritical
+    assert r.stable.all()
+    # Radial Floquet exponent of the normal form: -2 mu per unit time.
+    far = mu_of(r) > 0.01
+    np.testing.assert_allclose(nontrivial_multiplier(r)[far].real,
+                               np.exp(-4 * np.pi * mu_of(r)[far]), rtol=1e-3)
+
+
+def test_subcritical_orbits_unstable(subcritical):
+    r = subcritical
+    mu = mu_of(r)
+    assert r.hopf[0].alpha0 == pytest.approx(C0, abs=1e-7)
+    assert mu.max() < 0 and r.alpha0_deg.min() <= ORBIT_RANGE[0]
+    assert not r.stable.any()
+    np.testing.assert_allclose(r.amplitude["x"], np.sqrt(-mu), rtol=1e-5)
+    far = mu < -0.01
+    np.testing.assert_allclose(nontrivial_multiplier(r)[far].real,
+                               np.exp(-4 * np.pi * mu[far]), rtol=1e-3)
+
+
+# -- (c) six states, trigonometric coefficients, rotated ------------------------------
+
+
+def six_state_system():
+    """Hopf normal form (x, y) driving damped linear modes, then mixed by a
+    constant matrix T: u = T v. Hopf at sin(alpha0) = sin(C0), period
+    2 pi / omega, mean(v) = (0, 0, mu/2, 0, 0, 0)."""
+    v = sp.symbols("x y z1 z2 z3 z4")
+    x, y, z1, z2, z3, z4 = v
+    a = sp.Symbol("alpha0")
+    mu = sp.sin(a) - math.sin(C0)
+    omega = 1 + sp.tan(a) / 5
+    r2 = x**2 + y**2
+    fv = sp.Matrix([mu * x - omega * y - x * r2,
+                    omega * x + mu * y - y * r2,
+                    -z1 + x**2,
+                    z3,
+                    -4 * z2 - z3 / 2 + x**3,
+                    -2 * z4 + sp.cos(a) * x * y])
+    rng = np.random.default_rng(7)
+    T = np.eye(6) + 0.3 * rng.uniform(-1, 1, (6, 6))
+    u = sp.symbols("u1:7")
+    back = dict(zip(v, sp.Matrix(np.linalg.inv(T)) * sp.Matrix(u)))
+    fu = (sp.Matrix(T) * fv.xreplace(back)).expand()
+    return list(u), list(fu), a, T, sp.lambdify([u, a], list(fu), "numpy"), mu, omega
+
+
+@pytest.fixture(scope="module")
+def six():
+    u, fu, a, T, f, mu, omega = six_state_system()
+    result = C.hopf_continuation(u, fu, a, ALPHA_RANGE, ORBIT_RANGE, orbit_dsmax=0.01)
+    return result, T, f, sp.lambdify(a, mu), sp.lambdify(a, omega)
+
+
+def test_six_state_hopf_and_closed_forms(six):
+    r, T, _, mu, omega = six
+    assert len(r.hopf) == 1
+    assert r.hopf[0].alpha0 == pytest.approx(C0, abs=1e-6)
+    a = np.radians(r.alpha0_deg)
+    assert r.stable.all() and r.alpha0_deg.max() >= ORBIT_RANGE[1]
+    np.testing.assert_allclose(r.period, 2 * np.pi / omega(a), rtol=1e-8)
+    means = np.array([r.mean[s] for s in r.states])
+    np.testing.assert_allclose(means, np.outer(T[:, 2], mu(a) / 2), rtol=0,
+                               atol=1e-8)
+
+
+def test_six_state_amplitudes_match_simulation(six):
+    r, T, f, mu, omega = six
+    for target in (31.0, 35.0):
+        k = np.abs(r.alpha0_deg - target).argmin()
+        a = math.radians(r.alpha0_deg[k])
+        u0 = T @ np.array([math.sqrt(mu(a)), 0, 0, 0, 0, 0])
+        period = 2 * np.pi / omega(a)
+        sol = solve_ivp(lambda t, u: f(u, a), (0, 100), u0, method="DOP853",
+                        rtol=1e-9, atol=1e-12, dense_output=True)
+        t = np.linspace(100 - 3 * period, 100, 6000)
+        sim = sol.sol(t)
+        for j, s in enumerate(r.states):
+            assert r.amplitude[s][k] == pytest.approx(np.ptp(sim[j]) / 2, rel=1e-2)
+            assert r.mean[s][k] == pytest.approx(sim[j].mean(), abs=1e-3 * np.ptp(sim[j]))
+
+
+# -- interface: CSV, files, errors, determinism ---------------------------------------
+
+
+def test_csv_columns_and_precision(supercritical, tmp_path):
+    r = supercritical
+    path = r.to_csv(tmp_path / "orbits.csv", amplitudes=["x", "y"], means=["x"])
+    with path.open() as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0] == ["alpha0_deg", "period", "x_amp", "y_amp", "x_mean", "stable"]
+    assert len(rows) == len(r.alpha0_deg) + 1
+    back = np.array([[float(v) for v in row] for row in rows[1:]])
+    assert np.array_equal(back[:, 0], r.alpha0_deg)
+    assert np.array_equal(back[:, 2], r.amplitude["x"])
+    assert np.array_equal(back[:, 5].astype(bool), r.stable)
+
+
+def test_files_go_to_workdir_and_runs_are_deterministic(tmp_path, monkeypatch, supercritical):
+    cwd = tmp_path / "caller"
+    work = tmp_path / "work"
+    cwd.mkdir()
+    monkeypatch.chdir(cwd)
+    r = C.hopf_continuation(*hopf_normal_form(-1), ALPHA_RANGE, ORBIT_RANGE, workdir=work)
+    assert os.listdir(cwd) == []
+    assert "wingrock.ode" in os.listdir(work) and len(os.listdir(work)) > 1
+    assert np.array_equal(r.alpha0_deg, supercritical.alpha0_deg)
+    assert np.array_equal(r.amplitude["x"], supercritical.amplitude["x"])
+
+
+def test_no_hopf_in_range_raises():
+    with pytest.raises(C.NoHopfError, match="no Hopf"):
+        C.hopf_continuation(*hopf_normal_form(-1), (20.0, 25.0))
+
+
+def test_timeout_raises():
+    with pytest.raises(C.AutoTimeoutError, match="did not finish"):
+        C.hopf_continuation(*hopf_normal_form(-1), ALPHA_RANGE, timeout=1e-4)
