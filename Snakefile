@@ -12,9 +12,11 @@ validate(config, "config/schema.yaml")
 
 wildcard_constraints:
     reading="[A-Za-z0-9_]+",
+    alpha0="[0-9]+\\.[0-9]",
 
 include: "workflow/rules/eom.smk"
 include: "workflow/rules/analysis.smk"
+include: "workflow/rules/simulate.smk"
 include: "workflow/rules/summary.smk"
 
 # One papermill-executed notebook per figure (workflow/rules/notebooks.smk): extra inputs and parameters.
@@ -25,6 +27,11 @@ FIGURE_NOTEBOOKS = {
     "fig3": {"data": list(ANALYSIS.values()), "params": {"reading": R, "alpha0_deg": 31.0, **ANALYSIS}},
     "fig4": {"data": [*ANALYSIS.values(), f"results/analysis/{R}/summary.json"],
              "params": {"reading": R, **ANALYSIS, "analysis_json": f"results/analysis/{R}/summary.json"}},
+    "fig5": {"data": [f"results/simulations/{R}/{a}.csv" for a in ("29.1", "29.4")],
+             "params": {"reading": R, "histories": {a: f"results/simulations/{R}/{a}.csv" for a in ("29.1", "29.4")}}},
+    **{name: {"data": [f"results/simulations/{R}/31.0.csv"],
+              "params": {"reading": R, "angle": "31.0", "history": f"results/simulations/{R}/31.0.csv"}}
+       for name in ("fig6", "fig7")},
 }
 
 

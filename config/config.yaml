@@ -15,3 +15,13 @@ alpha0_grid:
   points: 201
 # Nominal angles of attack analysed and simulated (deg); must lie in the aircraft's validity range.
 cases_deg: [29.1, 29.4, 31.0]
+# Time integration (Sec. IV): DOP853 with these tolerances from the paper's initial attitude, zero
+# body rates. Measurements use the final window_s seconds; histories are stored every store_every samples.
+simulation:
+  t_end_s: 600.0
+  rtol: 1.0e-10
+  atol: 1.0e-12
+  dt_s: 0.01
+  window_s: 40.0
+  store_every: 2
+  initial_attitude: {beta: 0.058, phi: 0.1, theta: 0.03}

@@ -29,4 +29,23 @@ properties:
     items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90}
     minItems: 1
     uniqueItems: true
-required: [aircraft, reading, readings, kinematics, alpha0_grid, cases_deg]
+  simulation:
+    type: object
+    additionalProperties: false
+    properties:
+      t_end_s: {type: number, minimum: 50, maximum: 100000}
+      rtol: {type: number, exclusiveMinimum: 0, maximum: 1.0e-6}
+      atol: {type: number, exclusiveMinimum: 0, maximum: 1.0e-6}
+      dt_s: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+      window_s: {type: number, minimum: 5}
+      store_every: {type: integer, minimum: 1}
+      initial_attitude:
+        type: object
+        additionalProperties: false
+        properties:
+          beta: {type: number, minimum: -1.5, maximum: 1.5}
+          phi: {type: number, minimum: -1.5, maximum: 1.5}
+          theta: {type: number, minimum: -1.5, maximum: 1.5}
+        required: [beta, phi, theta]
+    required: [t_end_s, rtol, atol, dt_s, window_s, store_every, initial_attitude]
+required: [aircraft, reading, readings, kinematics, alpha0_grid, cases_deg, simulation]

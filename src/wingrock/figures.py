@@ -167,3 +167,85 @@ def fig4(parameters, onset_deg):
     bottom.set_xlabel(r"$\alpha_0$ (deg)")
     top.set_title(r"Fig. 4: variation of $\mu$ and $p_1$ with $\alpha_0$")
     return fig, {"alpha0_deg": a, "mu": parameters["mu"], "p1": parameters["p1"]}
+
+
+_STATES = (("beta", r"$\beta$ (rad)"), ("phi", r"$\phi$ (rad)"), ("theta", r"$\theta$ (rad)"))
+
+
+def _window_rows(history, t_max, step):
+    """Rows of a stored time history with t <= t_max, every ``step`` s (the data behind a figure)."""
+    t = history["t"]
+    every = max(1, int(round(step / (t[1] - t[0]))))
+    keep = np.flatnonzero(t <= t_max + 1e-9)[::every]
+    return {k: v[keep] for k, v in history.items()}
+
+
+def fig5(histories, t_max=300.0, step=0.05):
+    """Fig. 5: responses at 29.1 and 29.4 deg: the full-model simulation with the analytic envelope
+    (A1 and (|kappa1|/omega1^2) A1 + C, Eqs. 15-17, 56) and the analytic pitch offset m0 A1^2.
+
+    ``histories`` maps an angle label ("29.1") to its stored time history.
+    """
+    fig, axes = plt.subplots(3, len(histories), sharex=True, figsize=(8.0, 6.0), squeeze=False)
+    table = {}
+    for j, (angle, hist) in enumerate(histories.items()):
+        h = _window_rows(hist, t_max, step)
+        table["t"] = h["t"]
+        envelopes = {"beta": (h["A1_analytic"], 0 * h["t"]), "phi": (h["phi_amp_analytic"], h["C_analytic"]),
+                     "theta": (0 * h["t"], h["theta_offset_analytic"])}
+        for i, (state, label) in enumerate(_STATES):
+            ax = axes[i, j]
+            ax.plot(h["t"], h[f"{state}_full"], color="0.55", lw=0.3, label="numerical (full model)")
+            amp, centre = envelopes[state]
+            ax.plot(h["t"], centre + amp, color="C3", lw=1.0, ls="--", label="analytic")
+            if state != "theta":
+                ax.plot(h["t"], centre - amp, color="C3", lw=1.0, ls="--")
+            table[f"{state}_full_{angle}"] = h[f"{state}_full"]
+            table[f"{state}_analytic_upper_{angle}"] = centre + amp
+            ax.set_ylabel(label)
+        axes[0, j].set_title(rf"$\alpha_0$ = {angle} deg")
+        axes[-1, j].set_xlabel("t (s)")
+    axes[0, -1].legend(loc="lower right", fontsize=7)
+    fig.suptitle("Fig. 5: aircraft response near the onset (analytic envelope dashed)")
+    return fig, table
+
+
+def fig6(history, angle, t_max=40.0, step=0.01):
+    """Fig. 6: response at 31 deg from (0.058, 0.1, 0.03) rad, analytic over numerical."""
+    h = _window_rows(history, t_max, step)
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7.0, 6.0))
+    table = {"t": h["t"]}
+    for ax, (state, label) in zip(axes, _STATES):
+        ax.plot(h["t"], h[f"{state}_full"], color="k", lw=0.8, label="numerical (full model)")
+        ax.plot(h["t"], h[f"{state}_cubic"], color="C0", lw=0.6, ls=":", label="numerical (Eq. 8)")
+        ax.plot(h["t"], h[f"{state}_analytic"], color="C3", lw=0.8, ls="--", label="analytic")
+        ax.set_ylabel(label)
+        for tag in ("full", "cubic", "analytic"):
+            table[f"{state}_{tag}"] = h[f"{state}_{tag}"]
+    axes[0].legend(loc="upper right", fontsize=7, ncol=3)
+    axes[-1].set_xlabel("t (s)")
+    fig.suptitle(rf"Fig. 6: response at $\alpha_0$ = {angle} deg")
+    return fig, table
+
+
+def fig7(history, angle, t_max=20.0, step=0.01):
+    """Fig. 7: the slow third mode C(t) (Eq. 32 and Eq. 36) against the simulated roll angle.
+
+    The simulated third mode is the roll angle averaged over one Dutch-roll period.
+    """
+    h = _window_rows(history, t_max, step)
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 5.0), height_ratios=(2, 1))
+    top.plot(h["t"], h["phi_full"], color="0.6", lw=0.7, label=r"$\phi$, numerical (full model)")
+    top.plot(h["t"], h["C_analytic"], color="C3", lw=1.5, label=r"$C(t)$, Eq. 32 (cn)")
+    top.set_ylabel("rad")
+    top.legend(loc="upper right", fontsize=8)
+    bottom.plot(h["t"], h["C_full"], color="k", lw=0.8, label=r"$\phi$ averaged over a Dutch-roll period, numerical")
+    bottom.plot(h["t"], h["C_analytic"], color="C3", lw=1.5, label="Eq. 32 (cn)")
+    bottom.plot(h["t"], h["C_small_modulus_analytic"], color="C0", lw=1.0, ls="--", label="Eq. 36")
+    bottom.set_ylabel("C (rad)")
+    bottom.set_xlabel("t (s)")
+    bottom.legend(loc="lower right", fontsize=7)
+    top.set_title(rf"Fig. 7: third mode and roll response at $\alpha_0$ = {angle} deg")
+    table = {"t": h["t"], "phi_full": h["phi_full"], "C_full": h["C_full"], "C": h["C_analytic"],
+             "C_small_modulus": h["C_small_modulus_analytic"]}
+    return fig, table

@@ -1,0 +1,131 @@
+"""Responses at one nominal angle of attack: simulations of both models and the analytic solution.
+
+The paper (Sec. IV) validates the theory at alpha0 = 29.1, 29.4 and 31 deg from
+(beta, phi, theta) = (0.058, 0.1, 0.03) rad. Here the full nonlinear model (states beta, phi,
+theta, p, q, r) starts with zero body rates and psi = 0; the cubic model (states beta, phi, theta
+and their rates) starts from the same attitude and the rates that zero body rates imply
+(phi' = theta' = 0, beta' = (g/V) phi cos alpha0 by Eq. 7).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import sympy as sp
+
+from . import analytic, eom, simulate
+from .aircraft import Aircraft
+
+#: Validity of the small-attitude models: a bank or pitch beyond 90 deg is outside them.
+VALIDITY = {"phi": math.pi / 2, "theta": math.pi / 2}
+
+
+@dataclass(frozen=True)
+class Settings:
+    """Integration and measurement settings (config key ``simulation``)."""
+
+    t_end: float
+    rtol: float
+    atol: float
+    dt: float
+    window: float
+
+    @classmethod
+    def from_config(cls, cfg: dict) -> "Settings":
+        return cls(cfg["t_end_s"], cfg["rtol"], cfg["atol"], cfg["dt_s"], cfg["window_s"])
+
+
+def initial_states(ac: Aircraft, alpha0_deg: float, attitude: dict) -> tuple[list[float], list[float]]:
+    """(y0 of the full model, x0 of the cubic model) for the attitude and zero body rates."""
+    b, f, th = attitude["beta"], attitude["phi"], attitude["theta"]
+    betadot = float(eom.Constants.of(ac).gV) * f * math.cos(math.radians(alpha0_deg))
+    return [b, f, th, 0.0, 0.0, 0.0], [b, f, th, betadot, 0.0, 0.0]
+
+
+class Models:
+    """Compiled right-hand sides of both models, with alpha0 (rad) as a run-time parameter."""
+
+    def __init__(self, ac: Aircraft, cubic: eom.CubicModel, compile_rhs=simulate.compile_rhs, cache_dir=None):
+        self.aircraft = ac
+        self.full = compile_rhs(eom.Y, _floats(eom.full_model(ac)), (eom.a0,), cache_dir=cache_dir)
+        self.cubic = compile_rhs(eom.X, _floats(cubic.first_order()), (eom.a0,), cache_dir=cache_dir)
+
+
+def _floats(exprs) -> list[sp.Expr]:
+    """Exact rational coefficients as double-precision floats (they become code constants)."""
+    return [e.xreplace({n: sp.Float(float(n), 17) for n in e.atoms(sp.Rational) if not n.is_Integer})
+            for e in exprs]
+
+
+def measure(t, beta, phi, theta, window: float) -> dict:
+    """Steady amplitudes (half peak-to-peak over the final window), pitch mean, frequencies,
+    the limit-cycle decision from the simulated envelope and the 95 % rise time of the roll."""
+    trend = simulate.amplitude_trend(t, phi, window)
+    out = {"limit_cycle": trend.kind == "steady", "envelope": trend.kind,
+           "envelope_growth_rate": trend.growth_rate,
+           "beta_amp": simulate.steady_amplitude(t, beta, window),
+           "phi_amp": simulate.steady_amplitude(t, phi, window),
+           "theta_amp": simulate.steady_amplitude(t, theta, window),
+           "theta_mean": simulate.steady_mean(t, theta, window)}
+    try:
+        out["lateral_freq"] = simulate.dominant_frequency(t, beta, window)
+        out["theta_freq"] = simulate.dominant_frequency(t, theta, window)
+        out["freq_ratio"] = out["theta_freq"] / out["lateral_freq"]
+    except ValueError:  # no oscillation left to measure
+        out["lateral_freq"] = out["theta_freq"] = out["freq_ratio"] = None
+    out["rise_time"] = simulate.rise_time(t, phi, 0.95, window) if out["limit_cycle"] else None
+    return out
+
+
+def simulate_models(models: Models, alpha0_deg: float, attitude: dict, s: Settings) -> dict:
+    """Integrate both models; returns {model: (Simulation, measurements)}."""
+    y0, x0 = initial_states(models.aircraft, alpha0_deg, attitude)
+    out = {}
+    for name, rhs, z0 in (("numerical", models.full, y0), ("numerical_cubic", models.cubic, x0)):
+        sim = simulate.simulate(rhs, z0, s.t_end, params=[math.radians(alpha0_deg)], rtol=s.rtol, atol=s.atol,
+                                dt=s.dt, validity=VALIDITY)
+        result = {"status": sim.status, "message": sim.message, "t_stop": sim.t_stop,
+                  "initial_state": dict(zip(rhs.states, z0)), "wall_time_s": sim.wall_time}
+        if sim.ok:
+            result.update(measure(sim.t, sim["beta"], sim["phi"], sim["theta"], s.window))
+        else:
+            result["limit_cycle"] = False
+        out[name] = (sim, result)
+    return out
+
+
+def analytic_response(par: dict, models: Models, alpha0_deg: float, attitude: dict, s: Settings):
+    """Eqs. 15-19, 32, 36, 49-60 from the cubic model's initial state, and its measurements."""
+    _, x0 = initial_states(models.aircraft, alpha0_deg, attitude)
+    t = np.arange(int(round(s.t_end / s.dt)) + 1) * s.dt
+    resp = analytic.response(par, x0, t)
+    return resp, measure(t, resp.beta, resp.phi, resp.theta, s.window)
+
+
+def slow_part(t, signal, period: float) -> np.ndarray:
+    """Centred running mean of ``signal`` over one ``period`` (nan within half a period of the ends):
+    the simulated counterpart of the slow third mode C(t) when applied to the roll angle."""
+    n = int(round(period / (t[1] - t[0])))
+    out = np.full(len(signal), np.nan)
+    if n < len(signal):
+        kernel = np.ones(n) / n
+        out[n // 2: n // 2 + len(signal) - n + 1] = np.convolve(signal, kernel, mode="valid")
+    return out
+
+
+def errors(predicted: dict, measured: dict) -> dict:
+    """Relative errors (predicted - measured)/|measured| of amplitudes, frequency and rise time,
+    and the absolute error of the pitch offset (rad)."""
+    out = {}
+    for key in ("beta_amp", "phi_amp", "lateral_freq", "rise_time", "theta_mean"):
+        p, m = predicted.get(key), measured.get(key)
+        if p is None or m is None or not (math.isfinite(p) and math.isfinite(m)) or m == 0:
+            out[key] = None
+        elif key == "theta_mean":
+            out["theta_mean_abs"] = p - m
+            out[key] = (p - m) / abs(m)
+        else:
+            out[key] = (p - m) / abs(m)
+    return out

@@ -1,0 +1,19 @@
+# Sec. III.C and IV: simulations of the full and the cubic model, and the analytic solution, one job per angle.
+
+
+rule simulate_case:
+    input:
+        aircraft=rules.parse_appendix.output.json,
+        coefficients=rules.derive_eom.output.json,
+        amplitude_equations=rules.derive_mts.output.json,
+    output:
+        json="results/simulations/{reading}/{alpha0}.json",
+        csv="results/simulations/{reading}/{alpha0}.csv",
+    params:
+        simulation=config["simulation"],
+    log:
+        "results/logs/simulate_case/{reading}_{alpha0}.log",
+    benchmark:
+        "results/benchmarks/simulate_case/{reading}_{alpha0}.tsv"
+    script:
+        "../scripts/simulate_case.py"
