@@ -2,7 +2,7 @@
 # `snakemake -c2` runs the whole chain; config/config.yaml (validated by config/schema.yaml) drives it.
 from snakemake.utils import validate
 
-from wingrock.pipeline import check_config
+from wingrock.pipeline import angle_key, check_config
 
 configfile: "config/config.yaml"
 CONFIGFILE = workflow.configfiles[-1]
@@ -17,6 +17,7 @@ wildcard_constraints:
 include: "workflow/rules/eom.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/simulate.smk"
+include: "workflow/rules/continuation.smk"
 include: "workflow/rules/summary.smk"
 
 # One papermill-executed notebook per figure (workflow/rules/notebooks.smk): extra inputs and parameters.
@@ -32,6 +33,10 @@ FIGURE_NOTEBOOKS = {
     **{name: {"data": [f"results/simulations/{R}/31.0.csv"],
               "params": {"reading": R, "angle": "31.0", "history": f"results/simulations/{R}/31.0.csv"}}
        for name in ("fig6", "fig7")},
+    "fig_bifurcation": {
+        "data": [f"results/continuation/{R}/{f}" for f in ("branch.csv", "comparison.csv", "comparison.json")],
+        "params": {"reading": R, **{f"{stem}_{ext}": f"results/continuation/{R}/{stem}.{ext}"
+                                    for stem, ext in (("branch", "csv"), ("comparison", "csv"), ("comparison", "json"))}}},
 }
 
 

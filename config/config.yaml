@@ -25,3 +25,13 @@ simulation:
   window_s: 40.0
   store_every: 2
   initial_attitude: {beta: 0.058, phi: 0.1, theta: 0.03}
+# Numerical continuation (AUTO through xpplab) of the full model's limit cycles, and long simulations at
+# sweep_deg (one job per angle) to check it; the report states where the analytic amplitude stays within
+# `tolerance` of the continued one.
+continuation:
+  orbit_min_deg: 29.2
+  orbit_max_deg: 36.5
+  orbit_dsmax: 0.05
+  timeout_s: 600
+  tolerance: 0.05
+  sweep_deg: [29.5, 30.0, 31.0, 32.0, 33.0, 34.0, 35.0, 36.0]

@@ -48,4 +48,18 @@ properties:
           theta: {type: number, minimum: -1.5, maximum: 1.5}
         required: [beta, phi, theta]
     required: [t_end_s, rtol, atol, dt_s, window_s, store_every, initial_attitude]
-required: [aircraft, reading, readings, kinematics, alpha0_grid, cases_deg, simulation]
+  continuation:
+    type: object
+    additionalProperties: false
+    properties:
+      orbit_min_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90}
+      orbit_max_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90}
+      orbit_dsmax: {type: number, exclusiveMinimum: 0, maximum: 1}
+      timeout_s: {type: number, minimum: 10}
+      tolerance: {type: number, exclusiveMinimum: 0, maximum: 1}
+      sweep_deg:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90}
+        uniqueItems: true
+    required: [orbit_min_deg, orbit_max_deg, orbit_dsmax, timeout_s, tolerance, sweep_deg]
+required: [aircraft, reading, readings, kinematics, alpha0_grid, cases_deg, simulation, continuation]

@@ -13,7 +13,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import sympy as sp
 
 from . import analytic, eom, simulate
 from .aircraft import Aircraft
@@ -49,14 +48,8 @@ class Models:
 
     def __init__(self, ac: Aircraft, cubic: eom.CubicModel, compile_rhs=simulate.compile_rhs, cache_dir=None):
         self.aircraft = ac
-        self.full = compile_rhs(eom.Y, _floats(eom.full_model(ac)), (eom.a0,), cache_dir=cache_dir)
-        self.cubic = compile_rhs(eom.X, _floats(cubic.first_order()), (eom.a0,), cache_dir=cache_dir)
-
-
-def _floats(exprs) -> list[sp.Expr]:
-    """Exact rational coefficients as double-precision floats (they become code constants)."""
-    return [e.xreplace({n: sp.Float(float(n), 17) for n in e.atoms(sp.Rational) if not n.is_Integer})
-            for e in exprs]
+        self.full = compile_rhs(eom.Y, eom.as_floats(eom.full_model(ac)), (eom.a0,), cache_dir=cache_dir)
+        self.cubic = compile_rhs(eom.X, eom.as_floats(cubic.first_order()), (eom.a0,), cache_dir=cache_dir)
 
 
 def measure(t, beta, phi, theta, window: float) -> dict:

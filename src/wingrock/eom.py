@@ -241,6 +241,12 @@ def cubic_from_full(ac: Aircraft) -> list[sp.Expr]:
     return out
 
 
+def as_floats(exprs) -> list[sp.Expr]:
+    """Exact rational coefficients as double-precision floats, for code generators (numba, XPP)."""
+    return [e.xreplace({n: sp.Float(float(n), 17) for n in e.atoms(sp.Rational) if not n.is_Integer})
+            for e in exprs]
+
+
 def parity(expr: sp.Expr) -> set[int]:
     """Parities (0 even, 1 odd) of the lateral degree of the monomials of ``expr``."""
     return {sum(mon[X.index(s)] for s in LATERAL_X) % 2 for mon in sp.Poly(expr, *X).monoms()}

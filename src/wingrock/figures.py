@@ -249,3 +249,31 @@ def fig7(history, angle, t_max=20.0, step=0.01):
     table = {"t": h["t"], "phi_full": h["phi_full"], "C_full": h["C_full"], "C": h["C_analytic"],
              "C_small_modulus": h["C_small_modulus_analytic"]}
     return fig, table
+
+
+def fig_bifurcation(branch, comparison, sweep, tolerance):
+    """Beyond the paper: the continued wing-rock branch (AUTO), the analytic amplitude
+    sqrt(-mu/(2 p1)) and long simulations, with the analytic error against continuation."""
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 6.0), height_ratios=(2, 1))
+    a, amp, stable = branch["alpha0_deg"], branch["beta_amp"], branch["stable"] > 0.5
+    top.plot(a, np.where(stable, amp, np.nan), color="k", label="continuation (AUTO), stable")
+    top.plot(a, np.where(~stable, amp, np.nan), color="k", ls="--", label="continuation (AUTO), unstable")
+    top.plot(comparison["alpha0_deg"], comparison["beta_amp_analytic"], color="C3", ls="--",
+             label=r"analytic $\sqrt{-\mu/(2p_1)}$")
+    angles = sorted(float(k) for k in sweep)
+    sims = [sweep[f"{x:.1f}"]["simulation_beta_amp"] for x in angles]
+    top.plot(angles, [np.nan if s is None else s for s in sims], "o", mfc="none", color="C0",
+             label="simulation (full model)")
+    top.set_ylabel(r"$\beta$ amplitude (rad)")
+    top.legend(fontsize=8)
+    top.set_title("Wing-rock branch: continuation, theory and simulation")
+    bottom.plot(comparison["alpha0_deg"], 100 * comparison["relative_error"], color="C3")
+    bottom.axhspan(-100 * tolerance, 100 * tolerance, color="0.85", label=f"within {100 * tolerance:.0f}%")
+    bottom.set_ylabel("analytic error (%)")
+    bottom.set_xlabel(r"$\alpha_0$ (deg)")
+    bottom.legend(fontsize=8)
+    table = {"alpha0_deg": a, "beta_amp_continuation": amp, "stable": branch["stable"],
+             "beta_amp_analytic": comparison["beta_amp_analytic"],
+             "relative_error": comparison["relative_error"],
+             "sweep_alpha0_deg": np.array(angles), "sweep_beta_amp_simulation": np.array(sims, dtype=float)}
+    return fig, table

@@ -1,10 +1,11 @@
 # results/summary.json: the contract later steps extend; one part file per step, merged here.
-from wingrock.pipeline import angle_key
 
 SUMMARY_PARTS = [
     "results/eom/{reading}/linear.json",
     "results/analysis/{reading}/summary.json",
     *[f"results/simulations/{{reading}}/{angle_key(a)}.json" for a in config["cases_deg"]],
+    "results/continuation/{reading}/summary.json",
+    "results/continuation/{reading}/comparison.json",
 ]
 
 

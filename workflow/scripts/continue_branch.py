@@ -1,0 +1,24 @@
+"""Rule continue_branch: AUTO continuation of the full model's wing-rock branch (xpplab)."""
+from wingrock import aircraft, continuation, eom
+from wingrock.pipeline import log, run_step, write_json
+
+
+def main(sm):
+    ac = aircraft.load(sm.input.aircraft)
+    cfg = sm.params.continuation
+    rhs = eom.as_floats(eom.full_model(ac))
+    result = continuation.hopf_continuation(
+        eom.Y, rhs, eom.a0, (ac.validity["alpha0_min"], ac.validity["alpha0_max"]),
+        (cfg["orbit_min_deg"], cfg["orbit_max_deg"]), names=[str(s) for s in eom.Y],
+        orbit_dsmax=cfg["orbit_dsmax"], timeout=cfg["timeout_s"])
+    hopf = result.hopf[0].alpha0_deg
+    log.info("Hopf point at %.6f deg; %d orbits over [%.3f, %.3f] deg", hopf, len(result.alpha0_deg),
+             result.alpha0_deg.min(), result.alpha0_deg.max())
+    result.to_csv(sm.output.csv, amplitudes=["beta", "phi", "theta"], means=["theta"])
+    write_json({"onset_deg": {"continuation": hopf},
+                "continuation": {"hopf_deg": hopf, "orbits": int(len(result.alpha0_deg)),
+                                 "range_deg": [float(result.alpha0_deg.min()), float(result.alpha0_deg.max())],
+                                 "stable_everywhere": bool(result.stable.all())}}, sm.output.summary)
+
+
+run_step(main, snakemake)  # noqa: F821 - injected by Snakemake
