@@ -46,6 +46,7 @@ include: "workflow/rules/notebooks.smk"
 rule all:
     input:
         "results/summary.json",
+        "results/report/replication.md",
         expand("results/figures/{name}.{ext}", name=FIGURE_NOTEBOOKS, ext=("png", "pdf", "csv")),
         expand("results/eom/{reading}/coefficients.{ext}", reading=config["readings"], ext=("csv", "md")),
         expand("results/analysis/{reading}/{name}", reading=config["readings"], name=("parameters.csv", "formulas.md")),

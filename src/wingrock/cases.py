@@ -108,11 +108,22 @@ def slow_part(t, signal, period: float) -> np.ndarray:
     return out
 
 
-def errors(predicted: dict, measured: dict) -> dict:
-    """Relative errors (predicted - measured)/|measured| of amplitudes, frequency and rise time,
-    and the absolute error of the pitch offset (rad)."""
+def third_mode(t, C_numerical, C_analytic, t_max: float = 10.0) -> dict:
+    """The initial asymmetry of the roll (Sec. IV, Fig. 7): the largest |C| within t_max seconds, and
+    when, for the simulated slow part of the roll and for the analytic third mode."""
     out = {}
-    for key in ("beta_amp", "phi_amp", "lateral_freq", "rise_time", "theta_mean"):
+    for tag, C in (("numerical", C_numerical), ("analytic", C_analytic)):
+        keep = (t <= t_max) & np.isfinite(C)
+        i = int(np.argmax(np.abs(C[keep])))
+        out[tag] = {"extreme": float(C[keep][i]), "t": float(t[keep][i])}
+    return out
+
+
+def errors(predicted: dict, measured: dict) -> dict:
+    """Relative errors (predicted - measured)/|measured| of amplitudes, frequency, rise time and the
+    envelope's growth rate, and the absolute error of the pitch offset (rad)."""
+    out = {}
+    for key in ("beta_amp", "phi_amp", "lateral_freq", "rise_time", "theta_mean", "envelope_growth_rate"):
         p, m = predicted.get(key), measured.get(key)
         if p is None or m is None or not (math.isfinite(p) and math.isfinite(m)) or m == 0:
             out[key] = None

@@ -1,4 +1,5 @@
-# results/summary.json: the contract later steps extend; one part file per step, merged here.
+# results/summary.json: the contract later steps extend; one part file per step, merged per reading,
+# and the replication report that sets the readings side by side.
 
 SUMMARY_PARTS = [
     "results/eom/{reading}/linear.json",
@@ -9,14 +10,37 @@ SUMMARY_PARTS = [
 ]
 
 
+rule merge_summary:
+    input:
+        SUMMARY_PARTS,
+    output:
+        "results/summaries/{reading}.json",
+    log:
+        "results/logs/merge_summary/{reading}.log",
+    script:
+        "../scripts/merge_summary.py"
+
+
 rule write_summary:
     input:
-        expand(SUMMARY_PARTS, reading=config["reading"]),
+        f"results/summaries/{config['reading']}.json",
     output:
         "results/summary.json",
-    params:
-        reading=config["reading"],
     log:
         "results/logs/write_summary.log",
+    shell:
+        "cp {input} {output} 2> {log}"
+
+
+rule write_report:
+    input:
+        expand("results/summaries/{reading}.json", reading=config["readings"]),
+    output:
+        report("results/report/replication.md", caption="../report/replication.rst", category="Report"),
+    params:
+        readings=config["readings"],
+        cases=config["cases_deg"],
+    log:
+        "results/logs/write_report.log",
     script:
-        "../scripts/write_summary.py"
+        "../scripts/write_report.py"

@@ -24,8 +24,6 @@ def main(sm):
     case = {name: result for name, (_, result) in runs.items()}
     case["analytic_time_history"] = measured
     case["errors"] = cases.errors(measured, reference)
-    case["errors"]["reference"] = "numerical" if runs["numerical"][0].ok else "numerical_cubic"
-    write_json({"cases": {angle_key(alpha0): case}}, sm.output.json)
 
     # time histories, sampled every `store_every` output steps
     every = sm.params.simulation["store_every"]
@@ -41,8 +39,13 @@ def main(sm):
     # the simulated third mode: the roll angle averaged over one Dutch-roll period
     phi = np.full(resp.t.size, np.nan)
     phi[: runs["numerical"][0].t.size] = runs["numerical"][0]["phi"]
-    columns["C_full"] = cases.slow_part(resp.t, phi, 2 * np.pi / par["omega1"])[::every]
+    slow = cases.slow_part(resp.t, phi, 2 * np.pi / par["omega1"])
+    columns["C_full"] = slow[::every]
     write_table(sm.output.csv, columns)
+
+    case["errors"]["reference"] = "numerical" if runs["numerical"][0].ok else "numerical_cubic"
+    case["third_mode"] = cases.third_mode(resp.t, slow, resp.C)
+    write_json({"cases": {angle_key(alpha0): case}}, sm.output.json)
 
 
 run_step(main, snakemake)  # noqa: F821 - injected by Snakemake

@@ -1,4 +1,4 @@
-"""Rule write_summary: merge the summary parts of every step into results/summary.json."""
+"""Rule merge_summary: merge the summary parts of every step for one reading."""
 from wingrock.pipeline import read_json, run_step, write_json
 
 
@@ -13,7 +13,7 @@ def merge(into: dict, part: dict) -> dict:
 
 
 def main(sm):
-    summary = {"reading": sm.params.reading}
+    summary = {"reading": sm.wildcards.reading}
     for path in sm.input:
         merge(summary, read_json(path))
     write_json(summary, sm.output[0])
