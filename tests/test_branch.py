@@ -1,0 +1,43 @@
+"""The continued wing-rock branch of the appendix aircraft against eigenvalues and long simulations."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from wingrock import aircraft, cases, continuation, eom, simulate
+from wingrock.linear import Linearisation
+
+DATA = Path(__file__).resolve().parents[1] / "data" / "generic_fighter.txt"
+
+
+@pytest.fixture(scope="module")
+def branch():
+    ac = aircraft.parse(DATA, "R1")
+    res = continuation.hopf_continuation(eom.Y, eom.as_floats(eom.full_model(ac)), eom.a0, (20, 40), (29.2, 31.5),
+                                         names=[str(s) for s in eom.Y])
+    return ac, res
+
+
+def test_hopf_point_is_the_eigenvalue_onset(branch):
+    ac, res = branch
+    onset = Linearisation(eom.derive_cubic(ac)).onset(20, 40)
+    assert len(res.hopf) == 1
+    assert abs(res.hopf[0].alpha0_deg - onset) < 0.01
+    assert res.alpha0_deg.max() >= 31.4
+
+
+@pytest.mark.parametrize("alpha0_deg", [30.0, 31.0])
+def test_continued_amplitude_equals_long_simulation(branch, alpha0_deg):
+    ac, res = branch
+    models = cases.Models(ac, eom.derive_cubic(ac))
+    y0, _ = cases.initial_states(ac, alpha0_deg, {"beta": 0.058, "phi": 0.1, "theta": 0.03})
+    sim = simulate.simulate(models.full, y0, 400.0, params=[math.radians(alpha0_deg)], dt=0.01)
+    assert sim.ok
+    for state in ("beta", "phi"):
+        simulated = simulate.steady_amplitude(sim.t, sim[state], 40.0)
+        continued = np.interp(alpha0_deg, res.alpha0_deg, res.amplitude[state])
+        assert simulated == pytest.approx(continued, rel=0.01), state
+    theta_mean = simulate.steady_mean(sim.t, sim["theta"], 40.0)
+    assert theta_mean == pytest.approx(np.interp(alpha0_deg, res.alpha0_deg, res.mean["theta"]), rel=0.01)
