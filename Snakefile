@@ -14,6 +14,8 @@ wildcard_constraints:
     reading="[A-Za-z0-9_]+",
     alpha0="[0-9]+\\.[0-9]",
 
+# `snakemake --lint` asks for a conda environment or container per rule; these machines have no conda, and
+# every rule runs in the one pinned environment of environment.txt.
 include: "workflow/rules/eom.smk"
 include: "workflow/rules/analysis.smk"
 include: "workflow/rules/simulate.smk"

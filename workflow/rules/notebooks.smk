@@ -25,7 +25,8 @@ for _name, _spec in FIGURE_NOTEBOOKS.items():
             notebook=str(NOTEBOOK_DIR / f"{_name}.ipynb"),
             data=_spec.get("data", []),
         output:
-            **figure_outputs(_name),
+            **{**figure_outputs(_name),
+               "png": report(figure_outputs(_name)["png"], caption=f"../report/{_name}.rst", category="Figures")},
         log:
             f"results/logs/{_name}.log",
         params:
