@@ -1,22 +1,29 @@
-"""Benchmark the numba-compiled rhs against plain lambdify inside solve_ivp (DOP853, rtol 1e-10).
+"""Benchmark compiled simulation (numba rhs in the numba DOP853) against plain lambdify in solve_ivp.
 
     python benchmarks/bench_rhs.py [out.json] [--t-end 300] [--seed 0] [--cache-dir DIR]
+    python benchmarks/bench_rhs.py out.json --aircraft data/generic_fighter.txt --alpha0 31 --t-end 600
 
-By default the field is :func:`cubic_test_field`, a seeded random stand-in for the
-6-state cubic model of Eq. 8; for the real model call
-``wingrock.simulate.benchmark(states, exprs, x0, t_end, ...)`` with its sympy equations.
+Same DOP853 algorithm and tolerance (rtol 1e-10, atol 1e-12) both ways; see
+:func:`wingrock.simulate.benchmark`.  By default the field is :func:`cubic_test_field`, a
+seeded random stand-in for the 6-state cubic model of Eq. 8; ``--aircraft`` takes the full
+model (``eom.full_model``) of that aircraft data file instead, alpha0 in degrees as its
+run-time parameter, from beta, phi, theta = 0.058, 0.1, 0.03 at rest.
 """
 from __future__ import annotations
 
 import argparse
 import itertools
 import json
+import math
 import sys
 
 import numpy as np
 import sympy as sp
 
 from wingrock.simulate import benchmark
+
+
+AIRCRAFT_X0 = [0.058, 0.1, 0.03, 0.0, 0.0, 0.0]   # beta, phi, theta (rad), rates
 
 
 def cubic_test_field(n_terms=150, seed=0, zeta=0.02, scale=0.1, amplitude=0.3):
@@ -53,10 +60,24 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--terms", type=int, default=150)
     ap.add_argument("--cache-dir", default=None)
+    ap.add_argument("--aircraft", help="aircraft data file: benchmark its full model")
+    ap.add_argument("--configuration", default="R1")
+    ap.add_argument("--alpha0", type=float, default=31.0, help="deg, with --aircraft")
+    ap.add_argument("--repeat", type=int, default=3, help="best of, for the fast variants")
     args = ap.parse_args(argv)
-    states, exprs, x0 = cubic_test_field(args.terms, args.seed)
-    result = benchmark(states, exprs, x0, args.t_end, cache_dir=args.cache_dir)
-    result.update(system=f"cubic_test_field(n_terms={args.terms}, seed={args.seed})")
+    if args.aircraft:
+        from wingrock import aircraft, eom
+        ac = aircraft.parse(args.aircraft, args.configuration)
+        result = benchmark(eom.Y, list(eom.full_model(ac)), AIRCRAFT_X0, args.t_end,
+                           params=(eom.a0,), param_values=[math.radians(args.alpha0)],
+                           cache_dir=args.cache_dir, repeat=args.repeat)
+        result.update(system=f"eom.full_model({args.aircraft}, {args.configuration}), "
+                             f"alpha0 = {args.alpha0:g} deg, x0 = {AIRCRAFT_X0}")
+    else:
+        states, exprs, x0 = cubic_test_field(args.terms, args.seed)
+        result = benchmark(states, exprs, x0, args.t_end, cache_dir=args.cache_dir,
+                           repeat=args.repeat)
+        result.update(system=f"cubic_test_field(n_terms={args.terms}, seed={args.seed})")
     text = json.dumps(result, indent=2)
     print(text)
     if args.out:

@@ -10,8 +10,8 @@ import pytest
 import sympy as sp
 
 from wingrock.simulate import (
-    amplitude_trend, compile_rhs, dominant_frequency, envelope, lambdify_rhs, limit_cycle,
-    rise_time, simulate, steady_amplitude, steady_mean,
+    amplitude_trend, benchmark, compile_rhs, dominant_frequency, envelope, lambdify_rhs,
+    limit_cycle, rise_time, simulate, steady_amplitude, steady_mean,
 )
 
 EPS = 0.1          # van der Pol parameter
@@ -76,6 +76,20 @@ def test_compiled_equals_lambdify_and_sympy(mixed_field):
     np.testing.assert_array_equal(named, fast(0.0, y, p))
 
 
+def test_huge_rationals_print_as_doubles():
+    # exact sympy numbers from the aircraft data: p/q and integers beyond int64 must become
+    # double literals, or numba fails with "Int value is too large"
+    a0 = sp.Symbol("alpha0")
+    big = sp.Integer(241962000000000000000)
+    exprs = [v, sp.Rational(2915037195, 11089436) * a0**3 * x - big * x**3 * v**2
+             + sp.Rational(1, 3) * sp.sqrt(1 + x**2)]
+    rhs = compile_rhs([x, v], exprs, [a0])
+    assert "241962000000000000000" not in rhs.source and "11089436" not in rhs.source
+    y, p = np.array([0.7, 2e-10]), np.array([0.5])
+    exact = float(exprs[1].evalf(30, subs={x: y[0], v: y[1], a0: p[0]}))
+    assert rhs(0.0, y, p)[1] == pytest.approx(exact, rel=1e-14)
+
+
 def test_disk_cache_reused_and_invalidated(tmp_path):
     k = sp.Symbol("k")
     first = compile_rhs([x, v], [v, -x - 0.3 * x**3], cache_dir=tmp_path)
@@ -93,18 +107,61 @@ def test_disk_cache_reused_and_invalidated(tmp_path):
 
 def test_disk_cache_across_processes(tmp_path):
     # a fresh interpreter must load numba's cached machine code, not recompile or fail
-    code = ("import sys, sympy as sp; from wingrock.simulate import compile_rhs\n"
+    # (nor recompile the integrator, compiled and cached once for every rhs)
+    code = ("import sys, sympy as sp; from wingrock.simulate import compile_rhs, simulate\n"
+            "from wingrock.simulate import _dop853_integrate as integ\n"
             "x, v = sp.symbols('x v')\n"
             f"r = compile_rhs([x, v], [v, sp.sin(x) - x**3], cache_dir={str(tmp_path)!r})\n"
-            "print(sum(r.func.stats.cache_hits.values()), r(0, [1.0, 2.0])[1])")
+            "s = simulate(r, [1.0, 0.0], 1.0)\n"
+            "print(sum(r.func.stats.cache_hits.values()), r(0, [1.0, 2.0])[1],\n"
+            "      sum(integ.stats.cache_hits.values()), sum(integ.stats.cache_misses.values()))")
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
     out = [subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
                           text=True, check=True).stdout.split() for _ in range(2)]
     assert [o[0] for o in out] == ["0", "1"]
     assert float(out[1][1]) == pytest.approx(np.sin(1.0) - 1.0, rel=1e-15)
+    assert [o[2:] for o in out] == [["1", "0"], ["1", "0"]]
 
 
 # --- integration ------------------------------------------------------------------------
+
+@pytest.mark.parametrize("system", ["van_der_pol", "cubic_field", "oscillator"])
+def test_numba_dop853_reproduces_solve_ivp(system, oscillator):
+    # The numba integrator is a port of scipy's DOP853 (same tableau, error norm, step
+    # control, initial step, dense output, and BLAS for the stage sums), so it takes the
+    # same steps: equal nfev and, here, bitwise equal histories; 1e-12 allows for
+    # round-off differences between BLAS builds.
+    params = None
+    if system == "van_der_pol":
+        rhs, x0, t_end = compile_rhs([x, v], [v, EPS * (1 - x**2) * v - x]), [A0, 0.0], 300.0
+    elif system == "cubic_field":
+        states, exprs, x0 = _load_bench().cubic_test_field(n_terms=150, seed=0)
+        rhs, t_end = compile_rhs(states, exprs), 300.0
+    else:
+        rhs, x0, t_end, params = oscillator, [1.0, 0.0], 300.0, [0.05, 1.3]
+    fast = simulate(rhs, x0, t_end, params=params, rtol=1e-10, atol=1e-12)
+    ref = simulate(rhs, x0, t_end, params=params, rtol=1e-10, atol=1e-12, integrator="scipy")
+    assert fast.integrator == "numba" and ref.integrator == "scipy"
+    assert fast.status == ref.status == "ok" and fast.t_stop == ref.t_stop == t_end
+    np.testing.assert_array_equal(fast.t, ref.t)
+    assert fast.nfev == ref.nfev
+    np.testing.assert_allclose(fast.x, ref.x, rtol=0, atol=1e-12)
+    assert fast.n_steps > 100 and fast.wall_time < ref.wall_time
+
+
+def test_integrator_choice():
+    plain = lambdify_rhs([x, v], [v, -x])
+    assert simulate(plain, [1.0, 0.0], 1.0).integrator == "scipy"
+    with pytest.raises(ValueError, match="integrator='numba' needs"):
+        simulate(plain, [1.0, 0.0], 1.0, integrator="numba")
+    fast = compile_rhs([x, v], [v, -x])
+    assert simulate(fast, [1.0, 0.0], 1.0, method="RK45").integrator == "scipy"
+    # t0 != 0 and an output grid not reaching t_end exactly
+    sim = simulate(fast, [1.0, 0.0], 7.005, t0=2.0, dt=0.1)
+    np.testing.assert_allclose(sim.t, 2.0 + 0.1 * np.arange(51), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(sim["x"], np.cos(sim.t - 2.0), rtol=0, atol=1e-9)
+    assert sim.t_stop == 7.005 and sim.x_stop[0] == pytest.approx(np.cos(5.005), abs=1e-9)
+
 
 def test_damped_oscillator_exact_and_decaying(oscillator):
     zeta, omega = 0.05, 1.3
@@ -142,13 +199,29 @@ def test_validity_stop_records_crossing_time():
     func = simulate(rhs, [1.0], 10.0, validity=lambda t, y: 10.0 - abs(y[0]))
     assert one_sided.t_stop == pytest.approx(np.log(10), abs=1e-8)
     assert func.t_stop == pytest.approx(np.log(10), abs=1e-8)
+    assert sim.integrator == one_sided.integrator == "numba" and func.integrator == "scipy"
+    scipy_stop = simulate(rhs, [1.0], 10.0, validity={"x": 10.0}, integrator="scipy")
+    assert scipy_stop.t_stop == pytest.approx(sim.t_stop, abs=1e-12)
+    np.testing.assert_array_equal(scipy_stop.t, sim.t)
+    # x' = -x falls through the lower bound 0.1 at ln 10
+    decay = simulate(compile_rhs([x], [-x]), [1.0], 10.0, validity={"x": (0.1, None)})
+    assert decay.status == "left_validity"
+    assert decay.t_stop == pytest.approx(np.log(10), abs=1e-8)
 
 
 def test_blowup_reports_integrator_failure():
     # x' = x^2, x(0) = 1 blows up at t = 1: must end with a status, not a hang or exception
     sim = simulate(compile_rhs([x], [x**2]), [1.0], 10.0)
     assert sim.status == "integrator_failed" and "t = " in sim.message
-    assert 0.99 <= sim.t_stop <= 1.0 + 0.01
+    assert sim.integrator == "numba"
+    assert sim.t_stop == pytest.approx(1.0, abs=1e-6)     # the last step reached, x ~ 1/(1 - t)
+    assert sim.t[-1] <= sim.t_stop and np.all(np.isfinite(sim.x))
+    old = simulate(compile_rhs([x], [x**2]), [1.0], 10.0, integrator="scipy")
+    assert old.status == "integrator_failed" and 0.99 <= old.t_stop <= 1.0
+    # the step limit
+    capped = simulate(compile_rhs([x], [-x]), [1.0], 100.0, max_steps=5)
+    assert capped.status == "integrator_failed" and "maximum number of steps" in capped.message
+    assert capped.n_steps == 5 and 0 < capped.t_stop < 100
     # NaN derivative at x0 (scipy alone would loop forever on the NaN first step)
     nan = simulate(compile_rhs([x], [sp.sqrt(x)]), [-1.0], 10.0)
     assert nan.status == "integrator_failed" and nan.t_stop == 0.0
@@ -157,6 +230,17 @@ def test_blowup_reports_integrator_failure():
 def test_start_outside_validity():
     sim = simulate(compile_rhs([x], [x]), [20.0], 10.0, validity={"x": 10.0})
     assert sim.status == "left_validity" and sim.t_stop == 0.0 and sim.t.size == 1
+
+
+def test_benchmark_reports_consistent_runs():
+    states, exprs, x0 = _load_bench().cubic_test_field(n_terms=40, seed=1)
+    out = benchmark(states, exprs, x0, 20.0)
+    assert set(out["wall_s"]) == {"compiled", "lambdify", "numba_rhs_scipy"}
+    assert all(s == "ok" for s in out["status"].values())
+    # the same algorithm and tolerance with two evaluations of the same field
+    assert out["max_abs_diff"] < 1e-8
+    assert out["nfev"]["compiled"] == out["nfev"]["numba_rhs_scipy"]
+    assert out["speedup"] == pytest.approx(out["wall_s"]["lambdify"] / out["wall_s"]["compiled"])
 
 
 # --- measurements -----------------------------------------------------------------------
