@@ -49,6 +49,7 @@ rule all:
     input:
         "results/summary.json",
         "results/report/replication.md",
+        f"results/benchmarks/simulation/{config['reading']}_31.0.json",
         expand("results/figures/{name}.{ext}", name=FIGURE_NOTEBOOKS, ext=("png", "pdf", "csv")),
         expand("results/eom/{reading}/coefficients.{ext}", reading=config["readings"], ext=("csv", "md")),
         expand("results/analysis/{reading}/{name}", reading=config["readings"], name=("parameters.csv", "formulas.md")),

@@ -17,3 +17,16 @@ rule simulate_case:
         "results/benchmarks/simulate_case/{reading}_{alpha0}.tsv"
     script:
         "../scripts/simulate_case.py"
+
+
+rule benchmark_simulation:
+    input:
+        aircraft=rules.parse_appendix.output.json,
+    output:
+        json="results/benchmarks/simulation/{reading}_{alpha0}.json",
+    params:
+        simulation=config["simulation"],
+    log:
+        "results/logs/benchmark_simulation/{reading}_{alpha0}.log",
+    script:
+        "../scripts/benchmark_simulation.py"
