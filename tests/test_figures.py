@@ -71,10 +71,11 @@ def csv_mismatch(baseline, actual):
     headers = [path.read_text().splitlines()[0] for path in (baseline, actual)]
     if headers[0] != headers[1]:
         return f"{actual}: header {headers[1]!r} != baseline {headers[0]!r}"
-    expected, got = (np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2) for path in (baseline, actual))
+    # empty cells (no branch there) read as nan and must match nan
+    expected, got = (np.atleast_2d(np.genfromtxt(path, delimiter=",", skip_header=1)) for path in (baseline, actual))
     if expected.shape != got.shape:
         return f"{actual}: shape {got.shape} != baseline {expected.shape}"
-    bad = ~np.isclose(got, expected, rtol=CSV_RTOL, atol=CSV_ATOL)
+    bad = ~np.isclose(got, expected, rtol=CSV_RTOL, atol=CSV_ATOL, equal_nan=True)
     if bad.any():
         row, col = np.argwhere(bad)[0]
         return (f"{actual}: {bad.sum()} values differ from {baseline} (rtol={CSV_RTOL}, atol={CSV_ATOL}); "

@@ -180,7 +180,7 @@ def _window_rows(history, t_max, step):
     return {k: v[keep] for k, v in history.items()}
 
 
-def fig5(histories, t_max=300.0, step=0.05):
+def fig5(histories, t_max=300.0, step=0.1):
     """Fig. 5: responses at 29.1 and 29.4 deg: the full-model simulation with the analytic envelope
     (A1 and (|kappa1|/omega1^2) A1 + C, Eqs. 15-17, 56) and the analytic pitch offset m0 A1^2.
 
