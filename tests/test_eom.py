@@ -1,6 +1,7 @@
 """Eq. 8 against the full nonlinear model, parity, kinematics and the truncation engine."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -9,7 +10,7 @@ import sympy as sp
 from wingrock import aircraft, eom, series
 from wingrock.linear import Linearisation
 
-DATA = __import__("pathlib").Path(__file__).resolve().parents[1] / "data" / "generic_fighter.txt"
+DATA = Path(__file__).resolve().parents[1] / "data" / "generic_fighter.txt"
 ANGLES = (29.1, 31.0)
 
 

@@ -99,6 +99,18 @@ def amplitude_A3(t, A3_0, par):
     return np.where(u > 0, 1 / np.sqrt(np.where(u > 0, u, 1.0)), np.nan)
 
 
+def _cn(u, m):
+    """Jacobi cn(u | m) for any m <= 1; a negative parameter (softening, u1 < 0) by the
+    reciprocal-modulus transformation cn(u | m) = cd(u sqrt(1-m) | -m/(1-m))."""
+    m = np.asarray(m, dtype=float)
+    if np.all(m >= 0):
+        return ellipj(u, m)[1]
+    mu = np.where(m < 0, -m / (1 - m), m)
+    v = np.where(m < 0, u * np.sqrt(1 - m), u)
+    _, cn, dn, _ = ellipj(v, mu)
+    return np.where(m < 0, cn / dn, cn)
+
+
 def third_mode(t, C0, Cdot0, par):
     """C(t): Eq. 32 (cn, modulus Eq. 31) with amplitude A3(t) of Eq. 52, and Eq. 36 (small modulus).
 
@@ -108,6 +120,9 @@ def third_mode(t, C0, Cdot0, par):
     """
     w2, u1 = par["omega2"], par["u1"]
     energy = 0.5 * Cdot0**2 + 0.5 * w2**2 * C0**2 + 0.25 * u1 * C0**4
+    if u1 < 0 and not (energy < w2**4 / (-4 * u1) and abs(C0) < w2 / math.sqrt(-u1)):
+        raise ValueError(f"the slow roll mode has no bounded oscillation: C0 = {C0:.3g}, energy {energy:.3g} "
+                         f"against the barrier omega2^4/(-4 u1) = {w2**4 / (-4 * u1):.3g} of Eq. 27")
     A3_0 = math.sqrt(2 * energy / w2**2) if u1 == 0 else math.sqrt(
         (-w2**2 + math.sqrt(w2**4 + 4 * u1 * energy)) / u1)
     if A3_0 == 0:
@@ -121,8 +136,7 @@ def third_mode(t, C0, Cdot0, par):
     u_start = ellipkinc(math.acos(max(-1.0, min(1.0, C0 / A3_0))), m0)
     u_start = u_start if Cdot0 <= 0 else 4 * ellipk(m0) - u_start
     phase = u_start + np.concatenate([[0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(t))])
-    _, cn, _, _ = ellipj(phase, m)
-    C = A3 * cn
+    C = A3 * _cn(phase, m)
     # Eq. 36: sin form with the small-modulus frequency omega2 (1 + 3/8 u1 A3^2 / omega2^2)
     w_small = w2 * (1 + 3 / 8 * u1 / w2**2 * A3**2)
     B3 = math.atan2(C0, Cdot0 / w2)
