@@ -63,3 +63,17 @@ def test_steady_state_needs_mu_positive_and_p1_negative():
     assert not analytic.steady_state({**PAR, "p1": 2.0}).limit_cycle
     s = analytic.steady_state(PAR)
     assert s.lateral_freq == pytest.approx(PAR["omega1"] + PAR["p3"] + PAR["p4"] * s.beta_amp**2)
+
+
+@pytest.mark.parametrize("vartheta, c2", [(-0.85, -0.17), (0.05, -0.17), (-0.05, 0.17)])
+def test_eq52_solves_eq51_without_overflow(vartheta, c2):
+    t = np.linspace(0, 2000, 20001)
+    par = {"vartheta": vartheta, "c2": c2}
+    with np.errstate(all="raise"):
+        A3 = analytic.amplitude_A3(t, 0.1, par)
+    short = t <= 50
+    ref = solve_ivp(lambda s, a: vartheta / 2 * a + c2 / 8 * a**3, (0, 50), [0.1], t_eval=t[short],
+                    rtol=1e-12, atol=1e-15).y[0]
+    np.testing.assert_allclose(A3[short], ref, rtol=1e-9, atol=1e-15)
+    if vartheta > 0 > c2:  # supercritical slow mode: the stable equilibrium of Fig. 2
+        assert A3[-1] == pytest.approx(math.sqrt(-4 * vartheta / c2), rel=1e-12)

@@ -94,9 +94,12 @@ def amplitude_A1(t, A1_0, par, A2_0):
 def amplitude_A3(t, A3_0, par):
     """Eq. 52, the solution of Eq. 51 dA3/dt = vartheta/2 A3 + c2/8 A3^3 (nan after a blow-up)."""
     th, c2 = par["vartheta"], par["c2"]
-    u0 = 1 / A3_0**2
-    u = (u0 + c2 / (4 * th)) * np.exp(-th * t) - c2 / (4 * th)
-    return np.where(u > 0, 1 / np.sqrt(np.where(u > 0, u, 1.0)), np.nan)
+    # u = 1/A3^2 obeys u' = -vartheta u - c2/4: u = (u0 + k) exp(-vartheta t) - k, k = c2/(4 vartheta);
+    # written with exp(-|vartheta| t) only, so that long records do not overflow
+    u0, k, decay = 1 / A3_0**2, c2 / (4 * th), np.exp(-abs(th) * t)
+    num, den = (decay, u0 + k - k * decay) if th < 0 else (1.0, (u0 + k) * decay - k)
+    with np.errstate(invalid="ignore"):
+        return np.where(den > 0, np.sqrt(num / np.where(den > 0, den, 1.0)), np.nan)
 
 
 def _cn(u, m):
