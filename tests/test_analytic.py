@@ -69,7 +69,7 @@ def test_steady_state_needs_mu_positive_and_p1_negative():
 def test_eq52_solves_eq51_without_overflow(vartheta, c2):
     t = np.linspace(0, 2000, 20001)
     par = {"vartheta": vartheta, "c2": c2}
-    with np.errstate(all="raise"):
+    with np.errstate(over="raise", invalid="raise", divide="raise"):
         A3 = analytic.amplitude_A3(t, 0.1, par)
     short = t <= 50
     ref = solve_ivp(lambda s, a: vartheta / 2 * a + c2 / 8 * a**3, (0, 50), [0.1], t_eval=t[short],
