@@ -6,6 +6,7 @@ rule continue_branch:
         aircraft=rules.parse_appendix.output.json,
     output:
         csv="results/continuation/{reading}/branch.csv",
+        floquet="results/continuation/{reading}/floquet.csv",
         summary="results/continuation/{reading}/summary.json",
     params:
         continuation=config["continuation"],
