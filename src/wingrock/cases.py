@@ -79,8 +79,9 @@ def simulate_models(models: Models, alpha0_deg: float, attitude: dict, s: Settin
     for name, rhs, z0 in (("numerical", models.full, y0), ("numerical_cubic", models.cubic, x0)):
         sim = simulate.simulate(rhs, z0, s.t_end, params=[math.radians(alpha0_deg)], rtol=s.rtol, atol=s.atol,
                                 dt=s.dt, validity=VALIDITY)
+        # wall times go to the log only: the summary must be byte-identical between builds
         result = {"status": sim.status, "message": sim.message, "t_stop": sim.t_stop,
-                  "initial_state": dict(zip(rhs.states, z0)), "wall_time_s": sim.wall_time}
+                  "initial_state": dict(zip(rhs.states, z0))}
         if sim.ok:
             result.update(measure(sim.t, sim["beta"], sim["phi"], sim["theta"], s.window))
         else:
