@@ -28,8 +28,6 @@ from wingrock.figures import apply_style, save_figure
 from wingrock.notebooks import NOTEBOOK_DIR, figure_outputs
 
 FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig_bifurcation")
-# cheap figures rebuilt a second time from scratch for the determinism check
-CHEAP_FIGURES = ("fig2", "fig3", "fig4")
 
 # Same pinned environment gives RMS 0 (byte-identical PNG); the tolerance only
 # absorbs anti-aliasing/FreeType rounding on another machine. A changed curve,
@@ -48,11 +46,15 @@ def _targets(names):
     return [path for name in names for path in figure_outputs(name).values()]
 
 
+# everything a reader compares: figures, their data, executed notebooks, the summary and the report
+BUILD_TARGETS = [*_targets(FIGURES), "results/summary.json", "results/report/replication.md"]
+
+
 @pytest.fixture(scope="session")
 def pipeline(fresh_dir):
-    """The working directory of one full build of every figure (and the summary)."""
+    """The working directory of one full build of every figure, the summary and the report."""
     workdir = fresh_dir("pipeline")
-    run_snakemake(workdir, [*_targets(FIGURES), "results/summary.json"])
+    run_snakemake(workdir, BUILD_TARGETS)
     return workdir
 
 
@@ -164,18 +166,21 @@ def test_save_figure_is_byte_reproducible(output_dir):
 
 
 def test_two_clean_builds_are_byte_identical(pipeline, fresh_dir):
-    """A second build from scratch gives byte-identical figures, data and executed notebooks,
-    and the executed notebooks carry no run times."""
+    """A second build from scratch gives byte-identical figures (PNG, PDF), data (CSV, JSON), executed
+    notebooks and report; the executed notebooks carry no run times."""
     again = fresh_dir("pipeline_again")
-    targets = _targets(CHEAP_FIGURES)
-    run_snakemake(again, targets)
-    for path in targets:
+    run_snakemake(again, BUILD_TARGETS)
+    built = sorted(p.relative_to(again) for p in (again / "results").rglob("*")
+                   if p.is_file() and p.suffix in (".png", ".pdf", ".csv", ".json", ".ipynb", ".md")
+                   and "benchmarks" not in p.parts and "logs" not in p.parts)
+    assert len(built) > 40
+    for path in built:
         assert (pipeline / path).read_bytes() == (again / path).read_bytes(), path
-    executed = (again / figure_outputs(CHEAP_FIGURES[0])["notebook"]).read_text()
+    executed = (again / figure_outputs(FIGURES[0])["notebook"]).read_text()
     for stamp in ('"start_time"', '"end_time"', '"duration"', '"execution"'):
         assert stamp not in executed
 
 
 def test_second_build_does_nothing(pipeline):
-    out = run_snakemake(pipeline, [*_targets(FIGURES), "results/summary.json"])
+    out = run_snakemake(pipeline, BUILD_TARGETS)
     assert "Nothing to be done" in out.stdout + out.stderr
