@@ -2,7 +2,7 @@
 # `snakemake -c2` runs the whole chain; config/config.yaml (validated by config/schema.yaml) drives it.
 from snakemake.utils import validate
 
-from wingrock.pipeline import angle_key, check_config
+from wingrock.pipeline import angle_key, check_config, source_files
 
 configfile: "config/config.yaml"
 CONFIGFILE = workflow.configfiles[-1]

@@ -121,10 +121,16 @@ def third_mode(t, C_numerical, C_analytic, t_max: float = 10.0) -> dict:
 
 
 def errors(predicted: dict, measured: dict) -> dict:
-    """Relative errors (predicted - measured)/|measured| of amplitudes, frequency, rise time and the
-    envelope's growth rate, and the absolute error of the pitch offset (rad)."""
+    """Relative errors (predicted - measured)/|measured| and the absolute error of the pitch offset (rad).
+
+    On a limit cycle: amplitudes, lateral frequency, rise time and pitch offset. On a decaying response
+    the residual amplitudes say nothing; there the lateral frequency and the envelope's decay rate
+    are compared.
+    """
     out = {}
-    for key in ("beta_amp", "phi_amp", "lateral_freq", "rise_time", "theta_mean", "envelope_growth_rate"):
+    keys = (("beta_amp", "phi_amp", "lateral_freq", "rise_time", "theta_mean") if measured["limit_cycle"]
+            else ("lateral_freq", "envelope_growth_rate"))
+    for key in keys:
         p, m = predicted.get(key), measured.get(key)
         if p is None or m is None or not (math.isfinite(p) and math.isfinite(m)) or m == 0:
             out[key] = None

@@ -17,6 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402 - after selecting the Agg backend
 import numpy as np  # noqa: E402
 
 from . import paper  # noqa: E402
+from .pipeline import read_table, write_table  # noqa: E402,F401 - the notebooks read and write tables here
 from .bifurcation import branches  # noqa: E402
 
 STYLE = {
@@ -80,25 +81,6 @@ def save_figure(fig, stem):
         fig.savefig(png, format="png", metadata=PNG_METADATA)
         fig.savefig(pdf, format="pdf", metadata=PDF_METADATA)
     return png, pdf
-
-
-# --- data files --------------------------------------------------------------------------------
-
-def read_table(path):
-    """A CSV with a header row as {column: float array} (empty cells become nan)."""
-    data = np.genfromtxt(path, delimiter=",", names=True, dtype=float, encoding="utf-8")
-    return {name: np.atleast_1d(data[name]) for name in data.dtype.names}
-
-
-def write_table(path, columns):
-    """Write {column: 1-D array} as CSV with 12 significant digits (the data behind a figure)."""
-    names = list(columns)
-    arrays = [np.asarray(columns[n], dtype=float) for n in names]
-    n = max(len(a) for a in arrays)
-    with open(path, "w", encoding="utf-8") as fh:
-        fh.write(",".join(names) + "\n")
-        for i in range(n):
-            fh.write(",".join(f"{a[i]:.12g}" if i < len(a) and np.isfinite(a[i]) else "" for a in arrays) + "\n")
 
 
 # --- the paper's figures -------------------------------------------------------------------------

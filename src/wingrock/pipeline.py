@@ -7,6 +7,7 @@ value) instead of a traceback.
 
 from __future__ import annotations
 
+import ast
 import json
 import logging
 import math
@@ -16,6 +17,7 @@ import tempfile
 from pathlib import Path
 
 import jsonschema
+import numpy as np
 import yaml
 
 from .aircraft import AircraftDataError
@@ -99,8 +101,58 @@ def _round(obj):
     return obj
 
 
+def read_table(path):
+    """A CSV with a header row as {column: float array} (empty cells become nan)."""
+    data = np.genfromtxt(path, delimiter=",", names=True, dtype=float, encoding="utf-8")
+    return {name: np.atleast_1d(data[name]) for name in data.dtype.names}
+
+
+def write_table(path, columns):
+    """Write {column: 1-D array} as CSV with 12 significant digits (the data behind a figure)."""
+    names = list(columns)
+    arrays = [np.asarray(columns[n], dtype=float) for n in names]
+    n = max(len(a) for a in arrays)
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(",".join(names) + "\n")
+        for i in range(n):
+            fh.write(",".join(f"{a[i]:.12g}" if i < len(a) and np.isfinite(a[i]) else "" for a in arrays) + "\n")
+
+
 def read_json(path: str | os.PathLike):
     return json.loads(Path(path).read_text(encoding="utf-8"))
+
+
+PACKAGE_DIR = Path(__file__).resolve().parent
+
+
+def _imports(path: Path) -> set[str]:
+    """wingrock modules imported by a Python file (absolute ``wingrock.x`` or relative ``.x``)."""
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level == 1 or base.split(".")[0] == "wingrock":
+                sub = base.removeprefix("wingrock").lstrip(".")
+                found |= {sub.split(".")[0]} if sub else {a.name for a in node.names}
+        elif isinstance(node, ast.Import):
+            found |= {a.name.split(".")[1] for a in node.names if a.name.startswith("wingrock.")}
+    return {m for m in found if (PACKAGE_DIR / f"{m}.py").exists()}
+
+
+def source_files(*entries: str) -> list[str]:
+    """The package's source files a step depends on: the wingrock modules imported, transitively, by
+    the given scripts (paths ending in .py) or modules (names). Rules list them as inputs, so that a
+    change to the library reruns exactly the steps that use it."""
+    todo = {e for e in entries if not e.endswith(".py")}
+    for e in entries:
+        if e.endswith(".py"):
+            todo |= _imports(Path(e))
+    done: set[str] = set()
+    while todo:
+        m = todo.pop()
+        done.add(m)
+        todo |= _imports(PACKAGE_DIR / f"{m}.py") - done
+    return sorted(str(PACKAGE_DIR / f"{m}.py") for m in done)
 
 
 def angle_key(alpha0_deg: float) -> str:

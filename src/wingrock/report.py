@@ -24,6 +24,10 @@ def _fmt(x, spec=".4g"):
     return "n/a" if x is None else format(x, spec)
 
 
+def _pct(x):
+    return None if x is None else 100 * x
+
+
 def _key(angle):
     return f"{angle:.1f}"
 
@@ -48,13 +52,13 @@ def statements(s: dict) -> list[tuple[str, str, str, str]]:
                  "agrees" if rock["limit_cycle"] else "differs"))
     lco = c[_key(paper.LIMIT_CYCLE_DEG)]
     num, err = lco["numerical"], lco["errors"]
-    ok_amp = err["beta_amp"] is not None and abs(err["beta_amp"]) <= AMPLITUDE_TOL
-    ok_freq = err["lateral_freq"] is not None and abs(err["lateral_freq"]) <= FREQUENCY_TOL
+    ok_amp = err.get("beta_amp") is not None and abs(err["beta_amp"]) <= AMPLITUDE_TOL
+    ok_freq = err.get("lateral_freq") is not None and abs(err["lateral_freq"]) <= FREQUENCY_TOL
     rows.append((f"{paper.LIMIT_CYCLE_DEG} deg: analytic amplitude history and limit-cycle frequency "
                  "'very well' predicted", "close agreement",
                  f"beta amplitude {_fmt(lco['analytic_time_history']['beta_amp'])} vs {_fmt(num.get('beta_amp'))} rad "
-                 f"({_fmt(100 * err['beta_amp'], '+.1f')}%), frequency {_fmt(lco['analytic_time_history']['lateral_freq'])} "
-                 f"vs {_fmt(num.get('lateral_freq'))} rad/s ({_fmt(100 * err['lateral_freq'], '+.2f')}%)",
+                 f"({_fmt(_pct(err.get('beta_amp')), '+.1f')}%), frequency {_fmt(lco['analytic_time_history']['lateral_freq'])} "
+                 f"vs {_fmt(num.get('lateral_freq'))} rad/s ({_fmt(_pct(err.get('lateral_freq')), '+.2f')}%)",
                  "agrees" if num["limit_cycle"] and ok_amp and ok_freq else "partly" if num["limit_cycle"] else "differs"))
     ratio = num.get("freq_ratio")
     ok_ratio = ratio is not None and abs(ratio - 2) <= RATIO_TOL
@@ -62,7 +66,7 @@ def statements(s: dict) -> list[tuple[str, str, str, str]]:
                  "ratio 2, offset predicted",
                  f"ratio {_fmt(ratio, '.4f')}; mean theta {_fmt(num.get('theta_mean'))} rad "
                  f"(analytic m0 A1^2 = {_fmt(lco['analytic']['theta_mean'])} rad)",
-                 "agrees" if ok_ratio and abs(err["theta_mean"] or 1) <= AMPLITUDE_TOL else
+                 "agrees" if ok_ratio and abs(err.get("theta_mean") or 1) <= AMPLITUDE_TOL else
                  "partly" if ok_ratio else "differs"))
     tm = lco.get("third_mode")
     if tm:
@@ -109,12 +113,11 @@ def markdown(summaries: dict[str, dict], angles) -> str:
             c = s["cases"][_key(a)]
             e = c["errors"]
             cycle = c["numerical"]["limit_cycle"]
-            amp_err = e["beta_amp"] if cycle else e.get("envelope_growth_rate")
+            amp_err = e.get("beta_amp") if cycle else e.get("envelope_growth_rate")
             rows.append((r, _key(a), _fmt(c["numerical"].get("beta_amp")), _fmt(c["analytic_time_history"].get("beta_amp")),
-                         _fmt(None if amp_err is None else 100 * amp_err, "+.1f") + ("" if cycle else " (decay rate)"),
-                         _fmt(None if e["lateral_freq"] is None else 100 * e["lateral_freq"], "+.3f"),
-                         _fmt(e.get("theta_mean_abs"), "+.4f"),
-                         _fmt(None if e["rise_time"] is None else 100 * e["rise_time"], "+.1f"),
+                         _fmt(_pct(amp_err), "+.1f") + ("" if cycle else " (decay rate)"),
+                         _fmt(_pct(e.get("lateral_freq")), "+.3f"), _fmt(e.get("theta_mean_abs"), "+.4f"),
+                         _fmt(_pct(e.get("rise_time")), "+.1f"),
                          c["numerical_cubic"]["status"] + ("" if c["numerical_cubic"]["limit_cycle"] else ", no cycle")))
     out += _table(("reading", "alpha0", "beta amp (sim)", "beta amp (analytic)", "amp err %", "freq err %",
                    "theta offset err (rad)", "rise time err %", "cubic model"), rows) + [""]

@@ -2,6 +2,8 @@
 
 
 rule derive_mts:
+    input:
+        code=source_files("workflow/scripts/derive_mts.py"),
     output:
         json="results/analysis/amplitude_equations.json",
     log:
@@ -14,6 +16,7 @@ rule derive_mts:
 
 rule analyse_mts:
     input:
+        code=source_files("workflow/scripts/analyse_mts.py"),
         aircraft=rules.parse_appendix.output.json,
         coefficients=rules.derive_eom.output.json,
         amplitude_equations=rules.derive_mts.output.json,

@@ -3,6 +3,7 @@
 
 rule continue_branch:
     input:
+        code=source_files("workflow/scripts/continue_branch.py"),
         aircraft=rules.parse_appendix.output.json,
     output:
         csv="results/continuation/{reading}/branch.csv",
@@ -20,6 +21,7 @@ rule continue_branch:
 
 rule compare_branch:
     input:
+        code=source_files("workflow/scripts/compare_branch.py"),
         branch=rules.continue_branch.output.csv,
         aircraft=rules.parse_appendix.output.json,
         coefficients=rules.derive_eom.output.json,

@@ -3,6 +3,7 @@
 
 rule parse_appendix:
     input:
+        code=source_files("workflow/scripts/parse_appendix.py"),
         data=config["aircraft"],
     output:
         json="results/aircraft/{reading}.json",
@@ -14,6 +15,7 @@ rule parse_appendix:
 
 rule derive_eom:
     input:
+        code=source_files("workflow/scripts/derive_eom.py"),
         aircraft=rules.parse_appendix.output.json,
     output:
         json="results/eom/{reading}/coefficients.json",
@@ -29,6 +31,7 @@ rule derive_eom:
 
 rule tabulate_coefficients:
     input:
+        code=source_files("workflow/scripts/tabulate_coefficients.py"),
         coefficients=rules.derive_eom.output.json,
     output:
         csv="results/eom/{reading}/coefficients.csv",
@@ -44,6 +47,7 @@ rule tabulate_coefficients:
 
 rule analyse_linear:
     input:
+        code=source_files("workflow/scripts/analyse_linear.py"),
         aircraft=rules.parse_appendix.output.json,
         coefficients=rules.derive_eom.output.json,
     output:

@@ -15,6 +15,7 @@
 # Parameters are part of `params`, so changing one re-runs the figure.
 
 from wingrock.notebooks import NOTEBOOK_DIR, figure_outputs, figure_parameters
+from wingrock.pipeline import source_files
 
 for _name, _spec in FIGURE_NOTEBOOKS.items():
 
@@ -23,6 +24,7 @@ for _name, _spec in FIGURE_NOTEBOOKS.items():
             _name
         input:
             notebook=str(NOTEBOOK_DIR / f"{_name}.ipynb"),
+            code=source_files("workflow/scripts/run_notebook.py", "figures"),
             data=_spec.get("data", []),
         output:
             **{**figure_outputs(_name),

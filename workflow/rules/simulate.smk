@@ -3,6 +3,7 @@
 
 rule simulate_case:
     input:
+        code=source_files("workflow/scripts/simulate_case.py"),
         aircraft=rules.parse_appendix.output.json,
         coefficients=rules.derive_eom.output.json,
         amplitude_equations=rules.derive_mts.output.json,
@@ -21,6 +22,7 @@ rule simulate_case:
 
 rule benchmark_simulation:
     input:
+        code=source_files("workflow/scripts/benchmark_simulation.py"),
         aircraft=rules.parse_appendix.output.json,
     output:
         json="results/benchmarks/simulation/{reading}_{alpha0}.json",

@@ -12,7 +12,8 @@ SUMMARY_PARTS = [
 
 rule merge_summary:
     input:
-        SUMMARY_PARTS,
+        parts=SUMMARY_PARTS,
+        code=source_files("workflow/scripts/merge_summary.py"),
     output:
         "results/summaries/{reading}.json",
     log:
@@ -34,7 +35,8 @@ rule write_summary:
 
 rule write_report:
     input:
-        expand("results/summaries/{reading}.json", reading=config["readings"]),
+        summaries=expand("results/summaries/{reading}.json", reading=config["readings"]),
+        code=source_files("workflow/scripts/write_report.py"),
     output:
         report("results/report/replication.md", caption="../report/replication.rst", category="Report"),
     params:

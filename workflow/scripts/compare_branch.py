@@ -1,8 +1,8 @@
 """Rule compare_branch: analytic amplitude against the continued branch and long simulations."""
 import numpy as np
 
-from wingrock import aircraft, eom, figures, mts, predict
-from wingrock.pipeline import angle_key, log, read_json, run_step, write_json
+from wingrock import aircraft, eom, mts, predict
+from wingrock.pipeline import log, read_json, read_table, run_step, write_json, write_table
 
 
 def longest_run(a, ok):
@@ -19,7 +19,7 @@ def longest_run(a, ok):
 
 
 def main(sm):
-    branch = figures.read_table(sm.input.branch)
+    branch = read_table(sm.input.branch)
     P = predict.Predictor(aircraft.load(sm.input.aircraft), eom.from_dict(read_json(sm.input.coefficients)),
                           mts.AmplitudeEquations.from_dict(read_json(sm.input.amplitude_equations)))
 
@@ -30,7 +30,7 @@ def main(sm):
     a = branch["alpha0_deg"]
     analytic = np.array([amplitude(x) for x in a])
     error = (analytic - branch["beta_amp"]) / branch["beta_amp"]
-    figures.write_table(sm.output.csv, {"alpha0_deg": a, "beta_amp_continuation": branch["beta_amp"],
+    write_table(sm.output.csv, {"alpha0_deg": a, "beta_amp_continuation": branch["beta_amp"],
                                         "beta_amp_analytic": analytic, "relative_error": error,
                                         "stable": branch["stable"]})
     limit = longest_run(a, np.abs(error) <= sm.params.tolerance)

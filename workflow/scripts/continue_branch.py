@@ -2,8 +2,8 @@
 import numpy as np
 
 from wingrock import aircraft, continuation, eom
-from wingrock.figures import write_table
-from wingrock.pipeline import log, run_step, write_json
+
+from wingrock.pipeline import log, run_step, write_json, write_table
 
 
 def main(sm):

@@ -14,7 +14,7 @@ def merge(into: dict, part: dict) -> dict:
 
 def main(sm):
     summary = {"reading": sm.wildcards.reading}
-    for path in sm.input:
+    for path in sm.input.parts:
         merge(summary, read_json(path))
     write_json(summary, sm.output[0])
 

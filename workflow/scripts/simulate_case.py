@@ -2,8 +2,7 @@
 import numpy as np
 
 from wingrock import aircraft, cases, eom, mts, predict
-from wingrock.figures import write_table
-from wingrock.pipeline import angle_key, log, read_json, run_step, write_json
+from wingrock.pipeline import angle_key, log, read_json, run_step, write_json, write_table
 
 
 def main(sm):
