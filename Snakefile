@@ -2,6 +2,7 @@
 # `snakemake -c2` runs the whole chain; config/config.yaml (validated by config/schema.yaml) drives it.
 from snakemake.utils import validate
 
+from wingrock import paper
 from wingrock.pipeline import angle_key, check_config, source_files
 
 configfile: "config/config.yaml"
@@ -23,17 +24,20 @@ include: "workflow/rules/continuation.smk"
 include: "workflow/rules/summary.smk"
 
 # One papermill-executed notebook per figure (workflow/rules/notebooks.smk): extra inputs and parameters.
+# Figs. 2-7 are drawn at the paper's angles, whatever cases_deg lists.
 R = config["reading"]
+NEAR = [angle_key(a) for a in (paper.STABLE_DEG, paper.WING_ROCK_DEG)]
+LCO = angle_key(paper.LIMIT_CYCLE_DEG)
 ANALYSIS = {"parameters_csv": f"results/analysis/{R}/parameters.csv"}
 FIGURE_NOTEBOOKS = {
-    "fig2": {"data": list(ANALYSIS.values()), "params": {"reading": R, "alpha0_deg": 31.0, **ANALYSIS}},
-    "fig3": {"data": list(ANALYSIS.values()), "params": {"reading": R, "alpha0_deg": 31.0, **ANALYSIS}},
+    "fig2": {"data": list(ANALYSIS.values()), "params": {"reading": R, "alpha0_deg": paper.LIMIT_CYCLE_DEG, **ANALYSIS}},
+    "fig3": {"data": list(ANALYSIS.values()), "params": {"reading": R, "alpha0_deg": paper.LIMIT_CYCLE_DEG, **ANALYSIS}},
     "fig4": {"data": [*ANALYSIS.values(), f"results/analysis/{R}/summary.json"],
              "params": {"reading": R, **ANALYSIS, "analysis_json": f"results/analysis/{R}/summary.json"}},
-    "fig5": {"data": [f"results/simulations/{R}/{a}.csv" for a in ("29.1", "29.4")],
-             "params": {"reading": R, "histories": {a: f"results/simulations/{R}/{a}.csv" for a in ("29.1", "29.4")}}},
-    **{name: {"data": [f"results/simulations/{R}/31.0.csv"],
-              "params": {"reading": R, "angle": "31.0", "history": f"results/simulations/{R}/31.0.csv"}}
+    "fig5": {"data": [f"results/simulations/{R}/{a}.csv" for a in NEAR],
+             "params": {"reading": R, "histories": {a: f"results/simulations/{R}/{a}.csv" for a in NEAR}}},
+    **{name: {"data": [f"results/simulations/{R}/{LCO}.csv"],
+              "params": {"reading": R, "angle": LCO, "history": f"results/simulations/{R}/{LCO}.csv"}}
        for name in ("fig6", "fig7")},
     "fig_bifurcation": {
         "data": [f"results/continuation/{R}/{f}" for f in ("branch.csv", "comparison.csv", "comparison.json")],
@@ -49,7 +53,7 @@ rule all:
     input:
         "results/summary.json",
         "results/report/replication.md",
-        f"results/benchmarks/simulation/{config['reading']}_31.0.json",
+        f"results/benchmarks/simulation/{R}_{LCO}.json",
         expand("results/figures/{name}.{ext}", name=FIGURE_NOTEBOOKS, ext=("png", "pdf", "csv")),
         expand("results/eom/{reading}/coefficients.{ext}", reading=config["readings"], ext=("csv", "md")),
         expand("results/analysis/{reading}/{name}", reading=config["readings"], name=("parameters.csv", "formulas.md")),

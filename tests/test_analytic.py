@@ -34,7 +34,7 @@ def test_eq56_blows_up_for_a_subcritical_cycle():
 @pytest.mark.parametrize("u1", [0.05, -0.05])
 def test_cn_solution_solves_the_slow_mode_equation(u1):
     """Eq. 32 with vartheta = c2 = 0 is the exact solution of C'' + omega2^2 C + u1 C^3 = 0 (Eq. 27)."""
-    par = {**PAR, "u1": u1, "vartheta": 1e-12, "c2": 0.0}
+    par = {**PAR, "u1": u1, "vartheta": 0.0, "c2": 0.0}
     t = np.linspace(0, 60, 6001)
     C0, Cd0 = 0.5, 0.1
     C, C_small, A3 = analytic.third_mode(t, C0, Cd0, par)

@@ -41,6 +41,7 @@ def _line(text, needle):
     ("  points: 201", "  points: 1", "points:", "1 is less than the minimum of 2"),
     ("cases_deg: [29.1, 29.4, 31.0]", "cases_deg: [29.1, 95.0]", "cases_deg:", "95.0 is greater than or equal"),
     ("reading: R1", "reading: R1\ncolour: blue", "colour:", "'colour' was unexpected"),
+    ("cases_deg: [29.1, 29.4, 31.0]", "cases_deg: [29.1, 29.15]", "cases_deg:", "29.15 has more than one decimal"),
 ])
 def test_bad_config_value_names_file_line_and_key(tmp_path, old, new, needle, message):
     text = CONFIG.read_text().replace(old, new)

@@ -20,11 +20,6 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.special import ellipj, ellipk, ellipkinc
 
-#: MTS parameters the analytic solution needs (names as in wingrock.mts).
-PARAMETERS = ("omega1", "Omega", "kappa1", "mu", "p1", "p2", "p3", "p4", "p5", "nu", "q3", "q4", "q5",
-              "m0", "m1", "m2", "omega2", "u1", "vartheta", "c2")
-
-
 @dataclass
 class Steady:
     """Steady wing-rock state predicted by Eqs. 49-50 (None values where no stable cycle exists)."""
@@ -96,8 +91,12 @@ def amplitude_A3(t, A3_0, par):
     th, c2 = par["vartheta"], par["c2"]
     # u = 1/A3^2 obeys u' = -vartheta u - c2/4: u = (u0 + k) exp(-vartheta t) - k, k = c2/(4 vartheta);
     # written with exp(-|vartheta| t) only, so that long records do not overflow
-    u0, k, decay = 1 / A3_0**2, c2 / (4 * th), np.exp(-abs(th) * t)
-    num, den = (decay, u0 + k - k * decay) if th < 0 else (1.0, (u0 + k) * decay - k)
+    u0 = 1 / A3_0**2
+    if th == 0:
+        num, den = 1.0, u0 - c2 / 4 * t
+    else:
+        k, decay = c2 / (4 * th), np.exp(-abs(th) * t)
+        num, den = (decay, u0 + k - k * decay) if th < 0 else (1.0, (u0 + k) * decay - k)
     with np.errstate(invalid="ignore"):
         return np.where(den > 0, np.sqrt(num / np.where(den > 0, den, 1.0)), np.nan)
 

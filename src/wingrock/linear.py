@@ -23,7 +23,18 @@ def jacobian_function(cubic: eom.CubicModel):
     return sp.lambdify(eom.a0, J, "numpy")
 
 
-def dutch_roll(eigenvalues: np.ndarray, lateral_eigenvalues: np.ndarray) -> complex:
+def first_crossing(f, lo: float, hi: float, what: str, n_scan: int = 81) -> float:
+    """First x in [lo, hi] where f changes sign from negative to non-negative: a scan of n_scan
+    points brackets it and brentq refines it to 1e-10. Raises ValueError naming ``what`` if none."""
+    grid = np.linspace(lo, hi, n_scan)
+    values = [f(x) for x in grid]
+    for a, b, fa, fb in zip(grid, grid[1:], values, values[1:]):
+        if fa < 0 <= fb:
+            return brentq(f, a, b, xtol=1e-10)
+    raise ValueError(f"{what} does not change sign from - to + in [{lo:g}, {hi:g}] deg")
+
+
+def dutch_roll(lateral_eigenvalues: np.ndarray) -> complex:
     """The Dutch-roll eigenvalue (positive imaginary part): the fastest oscillatory lateral root."""
     osc = [lam for lam in lateral_eigenvalues if lam.imag > 1e-9]
     if not osc:
@@ -49,7 +60,7 @@ class Linearisation:
     def dutch_roll(self, alpha0_deg: float) -> complex:
         J = self.matrix(alpha0_deg)
         lateral = [0, 1, 3, 4]  # beta, phi, beta', phi': the lateral block (decoupled at linear order)
-        return dutch_roll(np.linalg.eigvals(J), np.linalg.eigvals(J[np.ix_(lateral, lateral)]))
+        return dutch_roll(np.linalg.eigvals(J[np.ix_(lateral, lateral)]))
 
     def coefficient(self, name: str, alpha0_deg: float) -> float:
         return float(self._named[name](math.radians(alpha0_deg)))
@@ -62,14 +73,6 @@ class Linearisation:
         """Eq. 8: Omega = sqrt(coefficient of -theta in the theta equation) (rad/s)."""
         return math.sqrt(self.coefficient("Omega^2", alpha0_deg))
 
-    def onset(self, lo_deg: float, hi_deg: float, n_scan: int = 81) -> float:
-        """alpha0 (deg) where Re(Dutch roll) changes sign from negative to positive in [lo, hi].
-
-        A coarse scan brackets the first crossing; brentq refines it to 1e-10 deg.
-        """
-        grid = np.linspace(lo_deg, hi_deg, n_scan)
-        re = [self.dutch_roll(a).real for a in grid]
-        for a, b, fa, fb in zip(grid, grid[1:], re, re[1:]):
-            if fa < 0 <= fb:
-                return brentq(lambda x: self.dutch_roll(x).real, a, b, xtol=1e-10)
-        raise ValueError(f"the Dutch-roll pair does not cross the imaginary axis in [{lo_deg}, {hi_deg}] deg")
+    def onset(self, lo_deg: float, hi_deg: float) -> float:
+        """alpha0 (deg) where Re(Dutch roll) changes sign from negative to positive in [lo, hi] (Hopf)."""
+        return first_crossing(lambda a: self.dutch_roll(a).real, lo_deg, hi_deg, "Re(Dutch roll)")

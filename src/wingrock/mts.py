@@ -73,7 +73,7 @@ class AmplitudeEquations:
                                  (q4 is zero unless the perturbation has a linear theta term,
                                  i.e. unless ``Omega`` was given as a detuned frequency).
     Slow roll mode (Eqs. 27, 37): C'' + omega2^2 C + u1 C^3 = 0,
-                                 dA3/dtau2 = vartheta/2 A3 + c2/8 A3^3, dB3/dtau2 = dB3.
+                                 dA3/dtau2 = vartheta/2 A3 + c2/8 A3^3, and its phase equation dB3.
     p_i and q_i contain the symbols m0, m1, m2 (:data:`M0`, ...); :meth:`explicit` substitutes the
     expressions of Eq. 20. Fields of absent modes are None.
     """

@@ -85,7 +85,7 @@ def execute_notebook(notebook, output, parameters, cwd=".", log=None):
     log_file = None
     if log is not None:
         Path(log).parent.mkdir(parents=True, exist_ok=True)
-        log_file = open(log, "w")
+        log_file = open(log, "w", encoding="utf-8")
         handler = logging.StreamHandler(log_file)
         logger.addHandler(handler)
         logger.setLevel(logging.INFO)

@@ -65,6 +65,7 @@ def check_config(config: dict, schema_path: str | os.PathLike, config_path: str 
     schema = yaml.safe_load(Path(schema_path).read_text(encoding="utf-8"))
     errors = sorted(jsonschema.Draft202012Validator(schema).iter_errors(config), key=lambda e: list(e.path))
     if not errors:
+        _check_angles(config, config_path)
         return
     err = errors[0]
     keys = list(err.absolute_path)
@@ -74,6 +75,20 @@ def check_config(config: dict, schema_path: str | os.PathLike, config_path: str 
     where = config_location(config_path, keys)
     key = ".".join(str(k) for k in keys) or "<top level>"
     raise ConfigError(f"{where}: config key '{key}': {err.message}")
+
+
+def _check_angles(config: dict, config_path) -> None:
+    """Angles are keyed with one decimal (results/simulations/<reading>/31.0.json, summary "31.0"), so
+    an angle with more decimals would be simulated at its rounded value: refuse it."""
+    for keys in (["cases_deg"], ["continuation", "sweep_deg"]):
+        values = config
+        for k in keys:
+            values = values.get(k, {}) if isinstance(values, dict) else {}
+        for i, a in enumerate(values or []):
+            if abs(a - round(a, 1)) > 1e-9:
+                key = ".".join(keys)
+                raise ConfigError(f"{config_location(config_path, [*keys, i])}: config key '{key}': {a} has more "
+                                  "than one decimal; angles are keyed and simulated with one decimal")
 
 
 def write_json(data, path: str | os.PathLike) -> None:
@@ -162,14 +177,22 @@ def angle_key(alpha0_deg: float) -> str:
 
 def run_step(main, snakemake) -> None:
     """Run ``main(snakemake)`` with logging to the rule's log file and clean input errors."""
-    handlers = [logging.StreamHandler(sys.stderr)]
+    stderr = logging.StreamHandler(sys.stderr)
+    stderr.setLevel(logging.INFO)
+    handlers = [stderr]
     if snakemake.log:
         Path(snakemake.log[0]).parent.mkdir(parents=True, exist_ok=True)
         handlers.append(logging.FileHandler(snakemake.log[0], mode="w", encoding="utf-8"))
-    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(levelname)s %(message)s",
+    logging.basicConfig(level=logging.DEBUG, format="%(asctime)s %(name)s %(levelname)s %(message)s",
                         handlers=handlers, force=True)
+    for noisy in ("matplotlib", "numba", "PIL"):
+        logging.getLogger(noisy).setLevel(logging.WARNING)
     try:
         main(snakemake)
     except (AircraftDataError, ConfigError) as err:
         log.error("%s", err)
+        sys.exit(1)
+    except (ValueError, RuntimeError) as err:  # e.g. no onset in range, AUTO failure: a property of the data
+        log.error("%s: %s", type(err).__name__, err)
+        log.debug("traceback", exc_info=True)  # the log file keeps it; stderr shows the one line
         sys.exit(1)

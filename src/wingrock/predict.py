@@ -11,13 +11,11 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 import sympy as sp
-from scipy.optimize import brentq
 
 from . import analytic, bifurcation, eom, mts
 from .aircraft import Aircraft
-from .linear import Linearisation
+from .linear import Linearisation, first_crossing
 
 #: Columns of results/analysis/<reading>/parameters.csv after alpha0_deg.
 COLUMNS = ("mu", "p1", "p2", "p3", "p4", "p5", "nu", "q1", "q2", "q3", "q4", "q5", "omega1", "Omega",
@@ -52,17 +50,11 @@ class Predictor:
         out.update(omega1=c["omega1"], Omega=c["Omega"], kappa1=c["kappa1"])
         return out
 
-    def onset_mu(self, lo_deg: float | None = None, hi_deg: float | None = None, n_scan: int = 81) -> float:
-        """alpha0 (deg) where mu changes sign from negative to positive (brentq to 1e-10 deg)."""
+    def onset_mu(self, lo_deg: float | None = None, hi_deg: float | None = None) -> float:
+        """alpha0 (deg) where mu changes sign from negative to positive (Sec. IV: the onset)."""
         lo = self.aircraft.validity["alpha0_min"] if lo_deg is None else lo_deg
         hi = self.aircraft.validity["alpha0_max"] if hi_deg is None else hi_deg
-        mu = lambda a: self.parameters(a)["mu"]  # noqa: E731
-        grid = np.linspace(lo, hi, n_scan)
-        values = [mu(a) for a in grid]
-        for a, b, fa, fb in zip(grid, grid[1:], values, values[1:]):
-            if fa < 0 <= fb:
-                return brentq(mu, a, b, xtol=1e-10)
-        raise ValueError(f"mu does not change sign from - to + in [{lo}, {hi}] deg")
+        return first_crossing(lambda a: self.parameters(a)["mu"], lo, hi, "mu")
 
     def steady(self, alpha0_deg: float) -> analytic.Steady:
         """Eq. 49-50 at alpha0."""

@@ -12,12 +12,15 @@ decided by stated rules, never by hand:
 from __future__ import annotations
 
 from . import paper
+from .pipeline import angle_key
 
 #: Tolerances of the quantitative verdicts.
 ONSET_TOL_DEG = 0.05          # onset angle against the paper's 29.23 deg
 AMPLITUDE_TOL = 0.10          # analytic amplitude against the simulation (relative)
 FREQUENCY_TOL = 0.01          # analytic lateral frequency against the simulation (relative)
 RATIO_TOL = 0.01              # theta / lateral frequency against 2
+OFFSET_TOL = 0.10             # analytic pitch offset m0 A1^2 against the simulated mean (relative)
+THIRD_MODE_TOL = 0.5          # analytic extreme of C(t) against the simulated slow part (relative)
 
 
 def _fmt(x, spec=".4g"):
@@ -26,10 +29,6 @@ def _fmt(x, spec=".4g"):
 
 def _pct(x):
     return None if x is None else 100 * x
-
-
-def _key(angle):
-    return f"{angle:.1f}"
 
 
 def statements(s: dict) -> list[tuple[str, str, str, str]]:
@@ -42,15 +41,17 @@ def statements(s: dict) -> list[tuple[str, str, str, str]]:
                  f"{_fmt(onset.get('continuation'), '.3f')})",
                  "agrees" if abs(ours - paper.ONSET_DEG) <= ONSET_TOL_DEG else "differs"))
     c = s["cases"]
-    stable = c[_key(paper.STABLE_DEG)]["numerical"]
+    if not all(angle_key(a) in c for a in (paper.STABLE_DEG, paper.WING_ROCK_DEG, paper.LIMIT_CYCLE_DEG)):
+        return rows  # the configuration does not simulate the paper's angles
+    stable = c[angle_key(paper.STABLE_DEG)]["numerical"]
     rows.append((f"stable at {paper.STABLE_DEG} deg", "response decays",
-                 f"envelope {stable.get('envelope', stable['status'])}, mu = {s['linear'][_key(paper.STABLE_DEG)]['mu']:.4f}",
+                 f"envelope {stable.get('envelope', stable['status'])}, mu = {s['linear'][angle_key(paper.STABLE_DEG)]['mu']:.4f}",
                  "agrees" if stable.get("envelope") in ("decaying", "no_oscillation") else "differs"))
-    rock = c[_key(paper.WING_ROCK_DEG)]["numerical"]
+    rock = c[angle_key(paper.WING_ROCK_DEG)]["numerical"]
     rows.append((f"wing rock at {paper.WING_ROCK_DEG} deg", "sustained oscillation",
                  f"limit cycle: {rock['limit_cycle']}, roll amplitude {_fmt(rock.get('phi_amp'))} rad",
                  "agrees" if rock["limit_cycle"] else "differs"))
-    lco = c[_key(paper.LIMIT_CYCLE_DEG)]
+    lco = c[angle_key(paper.LIMIT_CYCLE_DEG)]
     num, err = lco["numerical"], lco["errors"]
     ok_amp = err.get("beta_amp") is not None and abs(err["beta_amp"]) <= AMPLITUDE_TOL
     ok_freq = err.get("lateral_freq") is not None and abs(err["lateral_freq"]) <= FREQUENCY_TOL
@@ -66,7 +67,7 @@ def statements(s: dict) -> list[tuple[str, str, str, str]]:
                  "ratio 2, offset predicted",
                  f"ratio {_fmt(ratio, '.4f')}; mean theta {_fmt(num.get('theta_mean'))} rad "
                  f"(analytic m0 A1^2 = {_fmt(lco['analytic']['theta_mean'])} rad)",
-                 "agrees" if ok_ratio and abs(err.get("theta_mean") or 1) <= AMPLITUDE_TOL else
+                 "agrees" if ok_ratio and err.get("theta_mean") is not None and abs(err["theta_mean"]) <= OFFSET_TOL else
                  "partly" if ok_ratio else "differs"))
     tm = lco.get("third_mode")
     if tm:
@@ -75,7 +76,7 @@ def statements(s: dict) -> list[tuple[str, str, str, str]]:
                      f"slow part of the simulated roll reaches {tm['numerical']['extreme']:+.4f} rad at "
                      f"t = {tm['numerical']['t']:.1f} s; analytic C {tm['analytic']['extreme']:+.4f} rad at "
                      f"t = {tm['analytic']['t']:.1f} s",
-                     "agrees" if same_sign and abs(tm["analytic"]["extreme"] / tm["numerical"]["extreme"] - 1) <= 0.5
+                     "agrees" if same_sign and abs(tm["analytic"]["extreme"] / tm["numerical"]["extreme"] - 1) <= THIRD_MODE_TOL
                      else "partly" if same_sign else "differs"))
     return rows
 
@@ -95,7 +96,9 @@ def markdown(summaries: dict[str, dict], angles) -> str:
            f"Readings of the garbled appendix: {', '.join(readings)} (see the data file and "
            "`../shared/paper/appendix-reading.md`). Verdict rules: onset within "
            f"{ONSET_TOL_DEG} deg; amplitude within {100 * AMPLITUDE_TOL:.0f}%; frequency within "
-           f"{100 * FREQUENCY_TOL:.0f}%; frequency ratio within {RATIO_TOL} of 2 (see `wingrock.report`).", ""]
+           f"{100 * FREQUENCY_TOL:.0f}%; frequency ratio within {RATIO_TOL} of 2; pitch offset within "
+           f"{100 * OFFSET_TOL:.0f}%; extreme of the third mode within {100 * THIRD_MODE_TOL:.0f}% "
+           "(see `wingrock.report`).", ""]
     for r in readings:
         out += [f"## The paper's statements, reading {r}", ""]
         out += _table(("statement", "paper", "ours", "verdict"), statements(summaries[r])) + [""]
@@ -110,11 +113,11 @@ def markdown(summaries: dict[str, dict], angles) -> str:
     rows = []
     for r, s in summaries.items():
         for a in angles:
-            c = s["cases"][_key(a)]
+            c = s["cases"][angle_key(a)]  # every configured case is simulated
             e = c["errors"]
             cycle = c["numerical"]["limit_cycle"]
             amp_err = e.get("beta_amp") if cycle else e.get("envelope_growth_rate")
-            rows.append((r, _key(a), _fmt(c["numerical"].get("beta_amp")), _fmt(c["analytic_time_history"].get("beta_amp")),
+            rows.append((r, angle_key(a), _fmt(c["numerical"].get("beta_amp")), _fmt(c["analytic_time_history"].get("beta_amp")),
                          _fmt(_pct(amp_err), "+.1f") + ("" if cycle else " (decay rate)"),
                          _fmt(_pct(e.get("lateral_freq")), "+.3f"), _fmt(e.get("theta_mean_abs"), "+.4f"),
                          _fmt(_pct(e.get("rise_time")), "+.1f"),

@@ -32,8 +32,8 @@ def main(sm):
         "mu_vs_eigenvalue": {
             "onset_difference_deg": onset_mu - onset_eig,
             "max_abs_difference": float(np.max(np.abs(mu_grid - two_re))),
-            "max_relative_difference_where_abs_mu_gt_0.05": float(np.max(
-                np.abs(mu_grid - two_re)[np.abs(two_re) > 0.05] / np.abs(two_re)[np.abs(two_re) > 0.05])),
+            "max_relative_difference_where_abs_2re_gt_0.05": max(
+                (float(d / abs(e)) for d, e in zip(np.abs(mu_grid - two_re), two_re) if abs(e) > 0.05), default=None),
             "over_deg": [float(alphas[0]), float(alphas[-1])]},
         "p1_vs_lyapunov": {"alpha0_deg": onset_eig, "p1_mts": p1_mts, "p1_lyapunov": p1_lyap,
                            "relative_difference": (p1_mts - p1_lyap) / abs(p1_lyap)},

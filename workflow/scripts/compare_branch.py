@@ -20,6 +20,9 @@ def longest_run(a, ok):
 
 def main(sm):
     branch = read_table(sm.input.branch)
+    if not np.all(np.diff(branch["alpha0_deg"]) > 0):
+        raise ValueError(f"{sm.input.branch}: the branch folds back in alpha0; the comparison needs a "
+                         "single-valued amplitude")
     P = predict.Predictor(aircraft.load(sm.input.aircraft), eom.from_dict(read_json(sm.input.coefficients)),
                           mts.AmplitudeEquations.from_dict(read_json(sm.input.amplitude_equations)))
 
