@@ -93,7 +93,7 @@ def simulate_models(models: Models, alpha0_deg: float, attitude: dict, s: Settin
 def analytic_response(par: dict, models: Models, alpha0_deg: float, attitude: dict, s: Settings):
     """Eqs. 15-19, 32, 36, 49-60 from the cubic model's initial state, and its measurements."""
     _, x0 = initial_states(models.aircraft, alpha0_deg, attitude)
-    t = np.arange(int(round(s.t_end / s.dt)) + 1) * s.dt
+    t = simulate.output_grid(s.t_end, s.dt)  # the simulations' grid, so histories line up
     resp = analytic.response(par, x0, t)
     return resp, measure(t, resp.beta, resp.phi, resp.theta, s.window)
 

@@ -566,6 +566,12 @@ def _simulate_scipy(fun, args, x0, t0, t_end, t_eval, rtol, atol, method, max_st
     return status, message, sol.t, sol.y, t_stop, np.asarray(x_stop), int(sol.nfev), 0, wall
 
 
+def output_grid(t_end, dt, t0=0.0) -> np.ndarray:
+    """The uniform output grid t0 + k dt, k = 0, 1, ..., never past t_end."""
+    n = int(np.floor((t_end - t0) / dt + 1e-9)) + 1
+    return np.minimum(t0 + dt * np.arange(n), t_end)   # guard round-off past t_end
+
+
 def simulate(rhs, x0, t_end, *, params=None, rtol=1e-10, atol=1e-12, method="DOP853",
              max_step=np.inf, dt=0.01, t0=0.0, validity=None, names=None, integrator=None,
              max_steps=1_000_000) -> Simulation:
@@ -615,8 +621,7 @@ def simulate(rhs, x0, t_end, *, params=None, rtol=1e-10, atol=1e-12, method="DOP
     elif integrator not in ("numba", "scipy"):
         raise ValueError(f"unknown integrator {integrator!r}")
 
-    n = int(np.floor((t_end - t0) / dt + 1e-9)) + 1
-    t_eval = np.minimum(t0 + dt * np.arange(n), t_end)   # guard round-off past t_end
+    t_eval = output_grid(t_end, dt, t0)
 
     def stopped(status, message):
         return Simulation(t_eval[:1], x0[:, None], status, message, float(t0), x0, names,

@@ -19,31 +19,26 @@ def main(sm):
         log.info("%s at %.1f deg: %s (%.2f s wall)", name, alpha0, sim.message, sim.wall_time)
     par = predict.Predictor(ac, cubic, amp).parameters(alpha0)
     resp, measured = cases.analytic_response(par, models, alpha0, attitude, settings)
-    reference = runs["numerical"][1] if runs["numerical"][0].ok else runs["numerical_cubic"][1]
+    reference = "numerical" if runs["numerical"][0].ok else "numerical_cubic"
     case = {name: result for name, (_, result) in runs.items()}
     case["analytic_time_history"] = measured
-    case["errors"] = cases.errors(measured, reference)
+    case["errors"] = {**cases.errors(measured, runs[reference][1]), "reference": reference}
 
-    # time histories, sampled every `store_every` output steps
-    every = sm.params.simulation["store_every"]
-    columns = {"t": resp.t[::every]}
+    # histories on the full output grid (nan after an early stop)
+    histories = {}
     for name, (sim, _) in runs.items():
         tag = "full" if name == "numerical" else "cubic"
         for state in ("beta", "phi", "theta"):
             values = np.full(resp.t.size, np.nan)
             values[: sim.t.size] = sim[state]
-            columns[f"{state}_{tag}"] = values[::every]
+            histories[f"{state}_{tag}"] = values
     for state in ("beta", "phi", "theta", "A1", "A3", "C", "C_small_modulus", "phi_amp", "theta_offset"):
-        columns[f"{state}_analytic"] = getattr(resp, state)[::every]
+        histories[f"{state}_analytic"] = getattr(resp, state)
     # the simulated third mode: the roll angle averaged over one Dutch-roll period
-    phi = np.full(resp.t.size, np.nan)
-    phi[: runs["numerical"][0].t.size] = runs["numerical"][0]["phi"]
-    slow = cases.slow_part(resp.t, phi, 2 * np.pi / par["omega1"])
-    columns["C_full"] = slow[::every]
-    write_table(sm.output.csv, columns)
-
-    case["errors"]["reference"] = "numerical" if runs["numerical"][0].ok else "numerical_cubic"
-    case["third_mode"] = cases.third_mode(resp.t, slow, resp.C)
+    histories["C_full"] = cases.slow_part(resp.t, histories["phi_full"], 2 * np.pi / par["omega1"])
+    case["third_mode"] = cases.third_mode(resp.t, histories["C_full"], resp.C)
+    every = sm.params.simulation["store_every"]
+    write_table(sm.output.csv, {"t": resp.t[::every], **{k: v[::every] for k, v in histories.items()}})
     write_json({"cases": {angle_key(alpha0): case}}, sm.output.json)
 
 
