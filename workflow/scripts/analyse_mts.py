@@ -3,7 +3,7 @@ import csv
 
 import numpy as np
 
-from wingrock import aircraft, eom, mts, predict
+from wingrock import aircraft, analytic, eom, mts, predict
 from wingrock.pipeline import angle_key, log, read_json, run_step, write_json
 
 
@@ -13,17 +13,17 @@ def main(sm):
     P = predict.Predictor(ac, eom.from_dict(read_json(sm.input.coefficients)), amp)
     grid = sm.params.grid
     alphas = np.linspace(grid["start_deg"], grid["stop_deg"], grid["points"])
+    pars = [P.parameters(a) for a in alphas]
     with open(sm.output.csv, "w", newline="", encoding="utf-8") as fh:
         out = csv.writer(fh, lineterminator="\n")
         out.writerow(["alpha0_deg", *predict.COLUMNS, "A1_lco"])
-        for a in alphas:
-            par = P.parameters(a)
-            steady = P.steady(a)
+        for a, par in zip(alphas, pars):
+            steady = analytic.steady_state(par)
             out.writerow([f"{a:.4f}", *(f"{par[c]:.12g}" for c in predict.COLUMNS),
                           f"{steady.beta_amp:.12g}" if steady.limit_cycle else ""])
 
     onset_mu, onset_eig = P.onset_mu(), P.linear.onset(ac.validity["alpha0_min"], ac.validity["alpha0_max"])
-    mu_grid = np.array([P.parameters(a)["mu"] for a in alphas])
+    mu_grid = np.array([par["mu"] for par in pars])
     two_re = np.array([2 * P.linear.dutch_roll(a).real for a in alphas])
     p1_mts, p1_lyap = P.parameters(onset_eig)["p1"], P.p1_lyapunov(onset_eig)
     log.info("mu onset %.4f deg, eigenvalue onset %.4f deg; p1 at the Hopf point: MTS %.5g, Lyapunov %.5g",
@@ -41,7 +41,8 @@ def main(sm):
     linear, cases = {}, {}
     values = {}
     for a in sm.params.cases:
-        par, steady = P.parameters(a), P.steady(a)
+        par = P.parameters(a)
+        steady = analytic.steady_state(par)
         values[a] = par
         linear[angle_key(a)] = {"mu": par["mu"]}
         cases[angle_key(a)] = {"p1": par["p1"], "analytic": {
