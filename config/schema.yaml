@@ -20,14 +20,21 @@ properties:
     type: object
     additionalProperties: false
     properties:
-      start_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90}
-      stop_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90}
+      start_deg: {$ref: "#/$defs/angle_or_auto"}
+      stop_deg: {$ref: "#/$defs/angle_or_auto"}
       points: {type: integer, minimum: 2, maximum: 100001}
     required: [start_deg, stop_deg, points]
+  figure_angles:
+    type: object
+    additionalProperties: false
+    properties:
+      stable_deg: {$ref: "#/$defs/figure_angle"}
+      unstable_deg: {$ref: "#/$defs/figure_angle"}
+      limit_cycle_deg: {$ref: "#/$defs/figure_angle"}
+    required: [stable_deg, unstable_deg, limit_cycle_deg]
   cases_deg:
     type: array
-    items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90}
-    minItems: 1
+    items: {$ref: "#/$defs/angle"}
     uniqueItems: true
   simulation:
     type: object
@@ -40,26 +47,40 @@ properties:
       window_s: {type: number, minimum: 5}
       store_every: {type: integer, minimum: 1}
       initial_attitude:
-        type: object
-        additionalProperties: false
-        properties:
-          beta: {type: number, minimum: -1.5, maximum: 1.5}
-          phi: {type: number, minimum: -1.5, maximum: 1.5}
-          theta: {type: number, minimum: -1.5, maximum: 1.5}
-        required: [beta, phi, theta]
+        oneOf:
+          - const: stated
+          - type: object
+            additionalProperties: false
+            properties:
+              beta: {type: number, minimum: -1.5, maximum: 1.5}
+              phi: {type: number, minimum: -1.5, maximum: 1.5}
+              theta: {type: number, minimum: -1.5, maximum: 1.5}
+            required: [beta, phi, theta]
     required: [t_end_s, rtol, atol, dt_s, window_s, store_every, initial_attitude]
   continuation:
     type: object
     additionalProperties: false
     properties:
-      orbit_min_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90}
-      orbit_max_deg: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90}
+      orbit_range_deg:
+        oneOf:
+          - const: auto
+          - {type: array, items: {$ref: "#/$defs/angle"}, minItems: 2, maxItems: 2}
       orbit_dsmax: {type: number, exclusiveMinimum: 0, maximum: 1}
       timeout_s: {type: number, minimum: 10}
       tolerance: {type: number, exclusiveMinimum: 0, maximum: 1}
       sweep_deg:
-        type: array
-        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90}
-        uniqueItems: true
-    required: [orbit_min_deg, orbit_max_deg, orbit_dsmax, timeout_s, tolerance, sweep_deg]
-required: [aircraft, reading, readings, kinematics, alpha0_grid, cases_deg, simulation, continuation]
+        oneOf:
+          - const: auto
+          - {type: array, items: {$ref: "#/$defs/angle"}, uniqueItems: true}
+    required: [orbit_range_deg, orbit_dsmax, timeout_s, tolerance, sweep_deg]
+required: [aircraft, reading, readings, kinematics, alpha0_grid, figure_angles, cases_deg, simulation, continuation]
+$defs:
+  angle: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90}
+  angle_or_auto:
+    oneOf:
+      - const: auto
+      - {$ref: "#/$defs/angle"}
+  figure_angle:
+    oneOf:
+      - enum: [stated, auto]
+      - {$ref: "#/$defs/angle"}

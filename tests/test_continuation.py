@@ -10,6 +10,7 @@ import sympy as sp
 from scipy.integrate import solve_ivp
 
 from wingrock import continuation as C
+from wingrock.files import write_table
 
 C0 = 0.5  # radians: Hopf point of the test systems (28.6479 deg)
 ALPHA_RANGE = (20.0, 40.0)
@@ -204,7 +205,8 @@ def test_six_state_amplitudes_match_simulation(six):
 
 def test_csv_columns_and_precision(supercritical, tmp_path):
     r = supercritical
-    path = r.to_csv(tmp_path / "orbits.csv", amplitudes=["x", "y"], means=["x"])
+    path = tmp_path / "orbits.csv"
+    write_table(path, r.columns(amplitudes=["x", "y"], means=["x"]), exact=True)
     with path.open() as fh:
         rows = list(csv.reader(fh))
     assert rows[0] == ["alpha0_deg", "period", "x_amp", "y_amp", "x_mean", "stable"]

@@ -1,7 +1,7 @@
 """Responses at one nominal angle of attack: simulations of both models and the analytic solution.
 
 The paper (Sec. IV) validates the theory at alpha0 = 29.1, 29.4 and 31 deg from
-(beta, phi, theta) = (0.058, 0.1, 0.03) rad. Here the full nonlinear model (states beta, phi,
+(beta, phi, theta) = (0.058, 0.1, 0.03) rad (the [stated] section of its data file). Here the full nonlinear model (states beta, phi,
 theta, p, q, r) starts with zero body rates and psi = 0; the cubic model (states beta, phi, theta
 and their rates) starts from the same attitude and the rates that zero body rates imply
 (phi' = theta' = 0, beta' = (g/V) phi cos alpha0 by Eq. 7).
@@ -19,6 +19,18 @@ from .aircraft import Aircraft
 
 #: Validity of the small-attitude models: a bank or pitch beyond 90 deg is outside them.
 VALIDITY = {"phi": math.pi / 2, "theta": math.pi / 2}
+#: Initial attitude (rad) for an aircraft whose data file states none: a small disturbance of every angle.
+DEFAULT_ATTITUDE = {"beta": 0.05, "phi": 0.1, "theta": 0.03}
+
+
+def initial_attitude(setting, stated: dict) -> dict:
+    """The initial attitude of config ``simulation.initial_attitude``: a mapping, or ``stated`` (the data
+    file's stated initial attitude, else :data:`DEFAULT_ATTITUDE`)."""
+    if setting != "stated":
+        return dict(setting)
+    if all(f"initial_{k}" in stated for k in DEFAULT_ATTITUDE):
+        return {k: stated[f"initial_{k}"] for k in DEFAULT_ATTITUDE}
+    return dict(DEFAULT_ATTITUDE)
 
 
 @dataclass(frozen=True)
@@ -52,11 +64,15 @@ class Models:
         self.cubic = compile_rhs(eom.X, eom.as_floats(cubic.first_order()), (eom.a0,), cache_dir=cache_dir)
 
 
+#: Envelope words of the summary for the kinds of :func:`wingrock.simulate.amplitude_trend`.
+ENVELOPES = {"growing": "grows"}
+
+
 def measure(t, beta, phi, theta, window: float) -> dict:
     """Steady amplitudes (half peak-to-peak over the final window), pitch mean, frequencies,
     the limit-cycle decision from the simulated envelope and the 95 % rise time of the roll."""
     trend = simulate.amplitude_trend(t, phi, window)
-    out = {"limit_cycle": trend.kind == "steady", "envelope": trend.kind,
+    out = {"limit_cycle": trend.kind == "steady", "envelope": ENVELOPES.get(trend.kind, trend.kind),
            "envelope_growth_rate": trend.growth_rate,
            "beta_amp": simulate.steady_amplitude(t, beta, window),
            "phi_amp": simulate.steady_amplitude(t, phi, window),
@@ -95,6 +111,9 @@ def analytic_response(par: dict, models: Models, alpha0_deg: float, attitude: di
     _, x0 = initial_states(models.aircraft, alpha0_deg, attitude)
     t = simulate.output_grid(s.t_end, s.dt)  # the simulations' grid, so histories line up
     resp = analytic.response(par, x0, t)
+    bad = ~(np.isfinite(resp.beta) & np.isfinite(resp.phi) & np.isfinite(resp.theta))
+    if bad.any():  # the amplitude equation blows up in finite time (p1 > 0, mu > 0)
+        return resp, {"limit_cycle": False, "envelope": "diverges", "t_diverge": float(t[np.argmax(bad)])}
     return resp, measure(t, resp.beta, resp.phi, resp.theta, s.window)
 
 

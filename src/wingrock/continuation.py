@@ -31,7 +31,6 @@ Facts about the engine this module relies on (checked empirically):
 
 from __future__ import annotations
 
-import csv
 import math
 import multiprocessing
 import tempfile
@@ -241,24 +240,14 @@ class ContinuationResult:
     minimum: dict[str, np.ndarray] = field(repr=False)
     maximum: dict[str, np.ndarray] = field(repr=False)
 
-    def to_csv(self, path, amplitudes=None, means=None) -> Path:
-        """Write one row per orbit: ``alpha0_deg, period, <s>_amp...,
-        <s>_mean..., stable`` for the states in ``amplitudes`` and ``means``
-        (default: all states), every number at full precision."""
+    def columns(self, amplitudes=None, means=None) -> dict[str, np.ndarray]:
+        """One entry per orbit: ``alpha0_deg, period, <s>_amp..., <s>_mean..., stable`` for the states in
+        ``amplitudes`` and ``means`` (default: all states), for :func:`wingrock.files.write_table`."""
         amplitudes = list(self.states if amplitudes is None else amplitudes)
         means = list(self.states if means is None else means)
-        path = Path(path)
-        cols = (["alpha0_deg", "period"] + [f"{s}_amp" for s in amplitudes]
-                + [f"{s}_mean" for s in means] + ["stable"])
-        with path.open("w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(cols)
-            for i in range(len(self.alpha0_deg)):
-                row = [self.alpha0_deg[i], self.period[i]]
-                row += [self.amplitude[s][i] for s in amplitudes]
-                row += [self.mean[s][i] for s in means]
-                w.writerow([repr(float(v)) for v in row] + [int(self.stable[i])])
-        return path
+        return {"alpha0_deg": self.alpha0_deg, "period": self.period,
+                **{f"{s}_amp": self.amplitude[s] for s in amplitudes}, **{f"{s}_mean": self.mean[s] for s in means},
+                "stable": self.stable.astype(float)}
 
 
 # -- AUTO run (in a child process, so that it can be time-limited) ---------------

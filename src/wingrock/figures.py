@@ -16,8 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402 - after selecting the Agg backend
 import numpy as np  # noqa: E402
 
-from . import paper  # noqa: E402
-from .pipeline import read_table, write_table  # noqa: E402,F401 - the notebooks read and write tables here
+from .files import read_table, write_table  # noqa: E402,F401 - the notebooks read and write tables here
 from .bifurcation import branches  # noqa: E402
 
 STYLE = {
@@ -134,17 +133,22 @@ def fig3(mu_range, p1, alpha0_deg):
     return fig, table
 
 
-def fig4(parameters, onset_deg):
-    """Fig. 4: mu and p1 against alpha0, with the onset (root of mu) marked beside the paper's."""
+def fig4(parameters, onset_deg, stated_onset_deg=None):
+    """Fig. 4: mu and p1 against alpha0, with the onset (root of mu; None: there is none) marked, beside
+    the onset the data file states (the paper's, for its aircraft) when it states one."""
     a = parameters["alpha0_deg"]
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(6.0, 5.0))
     top.plot(a, parameters["mu"], "k")
     top.axhline(0, color="0.5", lw=0.8)
-    top.axvline(onset_deg, color="C3", ls=":", label=rf"$\mu$ = 0 at {onset_deg:.2f} deg (paper {paper.ONSET_DEG:.2f})")
+    bottom.plot(a, parameters["p1"], "k")
+    if onset_deg is None:
+        top.plot([], [], " ", label=r"no onset: $\mu$ keeps its sign")
+    else:
+        stated = "" if stated_onset_deg is None else f" (paper {stated_onset_deg:.2f})"
+        top.axvline(onset_deg, color="C3", ls=":", label=rf"$\mu$ = 0 at {onset_deg:.2f} deg{stated}")
+        bottom.axvline(onset_deg, color="C3", ls=":")
     top.set_ylabel(r"$\mu$ (1/s)")
     top.legend()
-    bottom.plot(a, parameters["p1"], "k")
-    bottom.axvline(onset_deg, color="C3", ls=":")
     bottom.set_ylabel(r"$p_1$ (1/(s rad$^2$))")
     bottom.set_xlabel(r"$\alpha_0$ (deg)")
     top.set_title(r"Fig. 4: variation of $\mu$ and $p_1$ with $\alpha_0$")
@@ -163,7 +167,7 @@ def _window_rows(history, t_max, step):
 
 
 def fig5(histories, t_max=300.0, step=0.1):
-    """Fig. 5: responses at 29.1 and 29.4 deg: the full-model simulation with the analytic envelope
+    """Fig. 5: responses on both sides of the onset: the full-model simulation with the analytic envelope
     (A1 and (|kappa1|/omega1^2) A1 + C, Eqs. 15-17, 56) and the analytic pitch offset m0 A1^2.
 
     ``histories`` maps an angle label ("29.1") to its stored time history.
@@ -193,7 +197,7 @@ def fig5(histories, t_max=300.0, step=0.1):
 
 
 def fig6(history, angle, t_max=40.0, step=0.01):
-    """Fig. 6: response at 31 deg from (0.058, 0.1, 0.03) rad, analytic over numerical."""
+    """Fig. 6: response at the limit-cycle angle ``angle`` (a label, "31.0"), analytic over numerical."""
     h = _window_rows(history, t_max, step)
     fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7.0, 6.0))
     table = {"t": h["t"]}
@@ -242,6 +246,8 @@ def fig_bifurcation(branch, comparison, sweep, tolerance):
     top.plot(a, np.where(~stable, amp, np.nan), color="k", ls="--", label="continuation (AUTO), unstable")
     top.plot(comparison["alpha0_deg"], comparison["beta_amp_analytic"], color="C3", ls="--",
              label=r"analytic $\sqrt{-\mu/(2p_1)}$")
+    if not len(a):
+        top.text(0.5, 0.5, "no onset in the validity range: no branch", transform=top.transAxes, ha="center")
     angles = sorted(float(k) for k in sweep)
     sims = [sweep[f"{x:.1f}"]["simulation_beta_amp"] for x in angles]
     top.plot(angles, [np.nan if s is None else s for s in sims], "o", mfc="none", color="C0",

@@ -8,12 +8,9 @@ value) instead of a traceback.
 from __future__ import annotations
 
 import ast
-import json
 import logging
-import math
 import os
 import sys
-import tempfile
 from pathlib import Path
 
 import jsonschema
@@ -84,57 +81,11 @@ def _check_angles(config: dict, config_path) -> None:
         values = config
         for k in keys:
             values = values.get(k, {}) if isinstance(values, dict) else {}
-        for i, a in enumerate(values or []):
+        for i, a in enumerate(values if isinstance(values, list) else []):
             if abs(a - round(a, 1)) > 1e-9:
                 key = ".".join(keys)
                 raise ConfigError(f"{config_location(config_path, [*keys, i])}: config key '{key}': {a} has more "
                                   "than one decimal; angles are keyed and simulated with one decimal")
-
-
-def write_json(data, path: str | os.PathLike) -> None:
-    """Sorted, indented JSON written atomically; floats rounded to 12 significant digits."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            json.dump(_round(data), fh, indent=1, sort_keys=True, allow_nan=False)
-            fh.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
-
-
-def _round(obj):
-    if isinstance(obj, float):
-        return float(f"{obj:.12g}") if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {str(k): _round(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_round(v) for v in obj]
-    return obj
-
-
-def read_table(path):
-    """A CSV with a header row as {column: float array} (empty cells become nan)."""
-    data = np.genfromtxt(path, delimiter=",", names=True, dtype=float, encoding="utf-8")
-    return {name: np.atleast_1d(data[name]) for name in data.dtype.names}
-
-
-def write_table(path, columns):
-    """Write {column: 1-D array} as CSV with 12 significant digits (the data behind a figure)."""
-    names = list(columns)
-    arrays = [np.asarray(columns[n], dtype=float) for n in names]
-    n = max(len(a) for a in arrays)
-    with open(path, "w", encoding="utf-8") as fh:
-        fh.write(",".join(names) + "\n")
-        for i in range(n):
-            fh.write(",".join(f"{a[i]:.12g}" if i < len(a) and np.isfinite(a[i]) else "" for a in arrays) + "\n")
-
-
-def read_json(path: str | os.PathLike):
-    return json.loads(Path(path).read_text(encoding="utf-8"))
 
 
 PACKAGE_DIR = Path(__file__).resolve().parent
@@ -168,6 +119,13 @@ def source_files(*entries: str) -> list[str]:
         done.add(m)
         todo |= _imports(PACKAGE_DIR / f"{m}.py") - done
     return sorted(str(PACKAGE_DIR / f"{m}.py") for m in done)
+
+
+def alpha0_grid(grid: dict, validity: dict) -> np.ndarray:
+    """The alpha0 grid (deg) of config key ``alpha0_grid``; ``auto`` bounds are the validity range."""
+    lo = validity["alpha0_min"] if grid["start_deg"] == "auto" else grid["start_deg"]
+    hi = validity["alpha0_max"] if grid["stop_deg"] == "auto" else grid["stop_deg"]
+    return np.linspace(lo, hi, grid["points"])
 
 
 def angle_key(alpha0_deg: float) -> str:

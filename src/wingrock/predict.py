@@ -50,6 +50,13 @@ class Predictor:
         out.update(omega1=c["omega1"], Omega=c["Omega"], kappa1=c["kappa1"])
         return out
 
+    def parameters_or_none(self, alpha0_deg: float) -> dict[str, float] | None:
+        """:meth:`parameters`, or None where they do not exist (omega1^2 <= 0: no lateral oscillation)."""
+        try:
+            return self.parameters(alpha0_deg)
+        except (ValueError, ZeroDivisionError):
+            return None
+
     def onset_mu(self, lo_deg: float | None = None, hi_deg: float | None = None) -> float:
         """alpha0 (deg) where mu changes sign from negative to positive (Sec. IV: the onset)."""
         lo = self.aircraft.validity["alpha0_min"] if lo_deg is None else lo_deg

@@ -1,9 +1,10 @@
-"""The replication report: each statement of the paper beside our value and a verdict, per reading.
+"""The report of one aircraft: its regime and numbers per reading and, where its data file states results
+(the paper's aircraft: Go & Ramnath's statements), each stated result beside ours with a verdict.
 
-Built from the per-reading summaries (the same content as results/summary.json). Verdicts are
+Built from the per-reading summaries (the same content as results/<aircraft>/summary.json). Verdicts are
 decided by stated rules, never by hand:
 
-* "agrees": the paper's qualitative statement holds in our simulation, and a quantitative statement
+* "agrees": the stated qualitative statement holds in our simulation, and a quantitative statement
   is met within the tolerance named in its row;
 * "partly": the qualitative statement holds but the number misses the tolerance;
 * "differs": the statement does not hold for our rebuild.
@@ -11,11 +12,10 @@ decided by stated rules, never by hand:
 
 from __future__ import annotations
 
-from . import paper
 from .pipeline import angle_key
 
 #: Tolerances of the quantitative verdicts.
-ONSET_TOL_DEG = 0.05          # onset angle against the paper's 29.23 deg
+ONSET_TOL_DEG = 0.05          # onset angle against the stated onset
 AMPLITUDE_TOL = 0.10          # analytic amplitude against the simulation (relative)
 FREQUENCY_TOL = 0.01          # analytic lateral frequency against the simulation (relative)
 RATIO_TOL = 0.01              # theta / lateral frequency against 2
@@ -32,35 +32,50 @@ def _pct(x):
 
 
 def statements(s: dict) -> list[tuple[str, str, str, str]]:
-    """Rows (statement, paper, ours, verdict) for one reading's summary ``s``."""
-    rows = []
+    """Rows (statement, stated, ours, verdict) for one reading's summary ``s``: one per result the data
+    file states (its ``[stated]`` section, in the summary under ``stated``); none when it states nothing."""
+    stated, rows = s.get("stated", {}), []
     onset = s["onset_deg"]
-    ours = onset["mts_mu"]
-    rows.append(("onset of wing rock (mu = 0)", f"{paper.ONSET_DEG} deg",
-                 f"{ours:.3f} deg (eigenvalue {onset['eigenvalue']:.3f}, continuation "
-                 f"{_fmt(onset.get('continuation'), '.3f')})",
-                 "agrees" if abs(ours - paper.ONSET_DEG) <= ONSET_TOL_DEG else "differs"))
+    if "onset_deg" in stated:
+        ours = onset["mts_mu"]
+        rows.append(("onset of wing rock (mu = 0)", f"{stated['onset_deg']} deg",
+                     f"{_fmt(ours, '.3f')} deg (eigenvalue {_fmt(onset['eigenvalue'], '.3f')}, continuation "
+                     f"{_fmt(onset.get('continuation'), '.3f')})",
+                     "agrees" if ours is not None and abs(ours - stated["onset_deg"]) <= ONSET_TOL_DEG else "differs"))
     c = s["cases"]
-    if not all(angle_key(a) in c for a in (paper.STABLE_DEG, paper.WING_ROCK_DEG, paper.LIMIT_CYCLE_DEG)):
-        return rows  # the configuration does not simulate the paper's angles
-    stable = c[angle_key(paper.STABLE_DEG)]["numerical"]
-    rows.append((f"stable at {paper.STABLE_DEG} deg", "response decays",
-                 f"envelope {stable.get('envelope', stable['status'])}, mu = {s['linear'][angle_key(paper.STABLE_DEG)]['mu']:.4f}",
-                 "agrees" if stable.get("envelope") in ("decaying", "no_oscillation") else "differs"))
-    rock = c[angle_key(paper.WING_ROCK_DEG)]["numerical"]
-    rows.append((f"wing rock at {paper.WING_ROCK_DEG} deg", "sustained oscillation",
-                 f"limit cycle: {rock['limit_cycle']}, roll amplitude {_fmt(rock.get('phi_amp'))} rad",
-                 "agrees" if rock["limit_cycle"] else "differs"))
-    lco = c[angle_key(paper.LIMIT_CYCLE_DEG)]
-    num, err = lco["numerical"], lco["errors"]
+    if "stable_deg" in stated and angle_key(stated["stable_deg"]) in c:
+        key = angle_key(stated["stable_deg"])
+        stable = c[key]["numerical"]
+        rows.append((f"stable at {key} deg", "response decays",
+                     f"envelope {stable.get('envelope', stable['status'])}, mu = {_fmt(s['linear'][key].get('mu'))}",
+                     "agrees" if stable.get("envelope") in ("decaying", "no_oscillation") else "differs"))
+    if "wing_rock_deg" in stated and angle_key(stated["wing_rock_deg"]) in c:
+        key = angle_key(stated["wing_rock_deg"])
+        rock = c[key]["numerical"]
+        rows.append((f"wing rock at {key} deg", "sustained oscillation",
+                     f"limit cycle: {rock['limit_cycle']}, roll amplitude {_fmt(rock.get('phi_amp'))} rad",
+                     "agrees" if rock["limit_cycle"] else "differs"))
+    if "limit_cycle_deg" in stated and angle_key(stated["limit_cycle_deg"]) in c:
+        key = angle_key(stated["limit_cycle_deg"])
+        rows += _limit_cycle_rows(key, c[key])
+    if "initial_beta" in stated:
+        given = tuple(stated[f"initial_{k}"] for k in ("beta", "phi", "theta"))
+        ours = tuple(c[min(c)]["numerical"]["initial_state"][k] for k in ("beta", "phi", "theta"))
+        rows.append(("initial attitude (beta, phi, theta)", f"{given} rad", f"{ours} rad, zero body rates",
+                     "agrees" if given == ours else "differs"))
+    return rows
+
+
+def _limit_cycle_rows(key, lco):
+    num, err, ana = lco["numerical"], lco.get("errors", {}), lco["analytic_time_history"]
     ok_amp = err.get("beta_amp") is not None and abs(err["beta_amp"]) <= AMPLITUDE_TOL
     ok_freq = err.get("lateral_freq") is not None and abs(err["lateral_freq"]) <= FREQUENCY_TOL
-    rows.append((f"{paper.LIMIT_CYCLE_DEG} deg: analytic amplitude history and limit-cycle frequency "
-                 "'very well' predicted", "close agreement",
-                 f"beta amplitude {_fmt(lco['analytic_time_history']['beta_amp'])} vs {_fmt(num.get('beta_amp'))} rad "
-                 f"({_fmt(_pct(err.get('beta_amp')), '+.1f')}%), frequency {_fmt(lco['analytic_time_history']['lateral_freq'])} "
-                 f"vs {_fmt(num.get('lateral_freq'))} rad/s ({_fmt(_pct(err.get('lateral_freq')), '+.2f')}%)",
-                 "agrees" if num["limit_cycle"] and ok_amp and ok_freq else "partly" if num["limit_cycle"] else "differs"))
+    rows = [(f"{key} deg: analytic amplitude history and limit-cycle frequency 'very well' predicted",
+             "close agreement",
+             f"beta amplitude {_fmt(ana.get('beta_amp'))} vs {_fmt(num.get('beta_amp'))} rad "
+             f"({_fmt(_pct(err.get('beta_amp')), '+.1f')}%), frequency {_fmt(ana.get('lateral_freq'))} "
+             f"vs {_fmt(num.get('lateral_freq'))} rad/s ({_fmt(_pct(err.get('lateral_freq')), '+.2f')}%)",
+             "agrees" if num["limit_cycle"] and ok_amp and ok_freq else "partly" if num["limit_cycle"] else "differs")]
     ratio = num.get("freq_ratio")
     ok_ratio = ratio is not None and abs(ratio - 2) <= RATIO_TOL
     rows.append(("theta oscillates at twice the lateral frequency about a new equilibrium",
@@ -87,34 +102,51 @@ def _table(header, rows):
     return out
 
 
-def markdown(summaries: dict[str, dict], angles) -> str:
-    """The replication report for the readings in ``summaries`` (first = the default reading)."""
+def _angles_sentence(s):
+    a = s["angles"]
+    how = lambda k: a["source"][k]  # noqa: E731
+    return (f"Figure angles: stable side {a['stable_deg']:.1f} deg ({how('stable_deg')}), unstable side "
+            f"{a['unstable_deg']:.1f} deg ({how('unstable_deg')}), limit cycle {a['limit_cycle_deg']:.1f} deg "
+            f"({how('limit_cycle_deg')}); simulated: {', '.join(angle_key(x) for x in a['cases_deg'])} deg.")
+
+
+def markdown(summaries: dict[str, dict], source: str, name: str) -> str:
+    """The report for the readings in ``summaries`` (first = the default reading) of the aircraft ``name``
+    read from the data file ``source``: its regime, its own numbers and, where the file states results
+    (the paper's aircraft does), those beside ours with verdicts."""
     readings = list(summaries)
-    out = ["# Replication report: Go & Ramnath, three-degree-of-freedom wing rock", "",
-           "Every number below is computed by the pipeline from the appendix data "
-           "(`data/generic_fighter.txt`); the paper's own statements are in the second column. "
-           f"Readings of the garbled appendix: {', '.join(readings)} (see the data file and "
-           "`../shared/paper/appendix-reading.md`). Verdict rules: onset within "
-           f"{ONSET_TOL_DEG} deg; amplitude within {100 * AMPLITUDE_TOL:.0f}%; frequency within "
-           f"{100 * FREQUENCY_TOL:.0f}%; frequency ratio within {RATIO_TOL} of 2; pitch offset within "
-           f"{100 * OFFSET_TOL:.0f}%; extreme of the third mode within {100 * THIRD_MODE_TOL:.0f}% "
-           "(see `wingrock.report`).", ""]
-    for r in readings:
-        out += [f"## The paper's statements, reading {r}", ""]
-        out += _table(("statement", "paper", "ours", "verdict"), statements(summaries[r])) + [""]
+    stated = any(s.get("stated") for s in summaries.values())
+    out = [f"# Wing-rock report: {name}", "",
+           f"Every number below is computed by the pipeline from `{source}` with the theory of Go & Ramnath, "
+           "\"Analytical Theory of Three-Degree-of-Freedom Aircraft Wing Rock\". "
+           f"Readings: {', '.join(readings)} (declared in the data file). "
+           + ("The results the data file states are in the column 'stated'. Verdict rules: onset within "
+              f"{ONSET_TOL_DEG} deg; amplitude within {100 * AMPLITUDE_TOL:.0f}%; frequency within "
+              f"{100 * FREQUENCY_TOL:.0f}%; frequency ratio within {RATIO_TOL} of 2; pitch offset within "
+              f"{100 * OFFSET_TOL:.0f}%; extreme of the third mode within {100 * THIRD_MODE_TOL:.0f}% "
+              "(see `wingrock.report`)." if stated else "The data file states no results to compare with."), ""]
+    out += ["## Regime", ""]
+    out += _table(("reading", "regime", "statement"),
+                  [(r, s["regime"], " ".join(s["statements"])) for r, s in summaries.items()]) + [""]
+    out += [f"- reading {r}: {_angles_sentence(s)}" for r, s in summaries.items()] + [""]
+    if stated:
+        for r in readings:
+            out += [f"## The stated results, reading {r}", ""]
+            out += _table(("statement", "stated", "ours", "verdict"), statements(summaries[r])) + [""]
     out += ["## Onset angle three ways (deg)", ""]
-    out += _table(("reading", "paper", "root of mu (MTS)", "Dutch-roll eigenvalue", "Hopf point (AUTO)"),
-                  [(r, paper.ONSET_DEG, f"{s['onset_deg']['mts_mu']:.4f}", f"{s['onset_deg']['eigenvalue']:.4f}",
-                    _fmt(s["onset_deg"].get("continuation"), ".4f")) for r, s in summaries.items()]) + [""]
+    head = ("reading", *(("stated",) if stated else ()), "root of mu (MTS)", "Dutch-roll eigenvalue", "Hopf point (AUTO)")
+    out += _table(head, [(r, *((s.get("stated", {}).get("onset_deg", "n/a"),) if stated else ()),
+                          _fmt(s["onset_deg"]["mts_mu"], ".4f"), _fmt(s["onset_deg"]["eigenvalue"], ".4f"),
+                          _fmt(s["onset_deg"].get("continuation"), ".4f")) for r, s in summaries.items()]) + [""]
     out += ["## Analytic against numerical (full model)", "",
             "Relative errors (analytic - numerical)/numerical; theta offset as an absolute error in rad. "
             "Without a limit cycle the amplitude error is replaced by the error of the envelope's decay rate. "
             "'cubic' is the simulation of Eq. 8.", ""]
     rows = []
     for r, s in summaries.items():
-        for a in angles:
-            c = s["cases"][angle_key(a)]  # every configured case is simulated
-            e = c["errors"]
+        for a in s["angles"]["cases_deg"]:
+            c = s["cases"][angle_key(a)]  # every placed case is simulated
+            e = c.get("errors", {})
             cycle = c["numerical"]["limit_cycle"]
             amp_err = e.get("beta_amp") if cycle else e.get("envelope_growth_rate")
             rows.append((r, angle_key(a), _fmt(c["numerical"].get("beta_amp")), _fmt(c["analytic_time_history"].get("beta_amp")),
@@ -127,24 +159,28 @@ def markdown(summaries: dict[str, dict], angles) -> str:
     out += ["## Independent checks of the theory", ""]
     rows = []
     for r, s in summaries.items():
-        ch = s["checks"]
-        rows.append((r, f"{ch['mu_vs_eigenvalue']['onset_difference_deg']:+.4f}",
-                     f"{ch['mu_vs_eigenvalue']['max_abs_difference']:.4f}",
-                     f"{ch['p1_vs_lyapunov']['p1_mts']:.4f}", f"{ch['p1_vs_lyapunov']['p1_lyapunov']:.4f}",
-                     f"{100 * ch['p1_vs_lyapunov']['relative_difference']:+.1f}%"))
+        mu, p1 = s["checks"].get("mu_vs_eigenvalue", {}), s["checks"].get("p1_vs_lyapunov")
+        rows.append((r, _fmt(mu.get("onset_difference_deg"), "+.4f"), _fmt(mu.get("max_abs_difference"), ".4f"),
+                     *((f"{p1['p1_mts']:.4f}", f"{p1['p1_lyapunov']:.4f}", f"{100 * p1['relative_difference']:+.1f}%")
+                       if p1 else ("n/a (no Hopf point)",) * 3)))
     out += _table(("reading", "mu onset - eigenvalue onset (deg)", "max |mu - 2 Re(lambda_DR)| (1/s)",
                    "p1 (MTS) at Hopf", "p1 (Lyapunov, Kuznetsov)", "difference"), rows) + [""]
-    out += ["## Where the asymptotic theory stays accurate (continuation)", ""]
+    out += ["## Where the asymptotic theory stays accurate (continuation)", "",
+            "The analytic amplitude sqrt(-mu/(2 p1)) against the continued branch of the full model, on the side "
+            "of the onset where the branch lies (unstable orbits for a subcritical onset).", ""]
     rows = []
     for r, s in summaries.items():
         cont = s["continuation"]
         within = cont["analytic_within_tolerance_deg"]
-        rows.append((r, f"{cont['hopf_deg']:.4f}",
-                     "none" if within is None else f"{within[0]:.2f} - {within[1]:.2f}",
-                     "yes" if cont["stable_everywhere"] else "no"))
-    out += _table(("reading", "Hopf (deg)", f"analytic amplitude within {100 * summaries[readings[0]]['continuation']['tolerance']:.0f}% (deg)",
-                   "branch stable throughout"), rows) + [""]
-    rows = [(r, k, _fmt(v["continuation_beta_amp"]), _fmt(v["simulation_beta_amp"]), _fmt(v["analytic_beta_amp"]))
+        rows.append((r, _fmt(cont["hopf_deg"], ".4f"), cont["branch"],
+                     "none" if within is None else f"{within[0]:.2f} - {within[1]:.2f}"))
+    out += _table(("reading", "Hopf (deg)", "continued orbits",
+                   f"analytic amplitude within {100 * summaries[readings[0]]['continuation']['tolerance']:.0f}% (deg)"),
+                  rows) + [""]
+    rows = [(r, k, _fmt(v["continuation_beta_amp"]), _fmt(v["simulation_beta_amp"]), v["simulation_status"],
+             _fmt(v["analytic_beta_amp"]))
             for r, s in summaries.items() for k, v in sorted(s["continuation"]["sweep"].items(), key=lambda kv: float(kv[0]))]
-    out += _table(("reading", "alpha0", "beta amp, continuation", "beta amp, simulation", "beta amp, analytic"), rows)
+    if rows:
+        out += _table(("reading", "alpha0", "beta amp, continuation", "beta amp, simulation", "simulation",
+                       "beta amp, analytic"), rows)
     return "\n".join(out) + "\n"

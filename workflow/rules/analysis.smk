@@ -1,35 +1,38 @@
-# Sec. III.A-B: multiple time scales, centre manifold and bifurcation analysis.
+# Sec. III.A-B: multiple time scales, centre manifold, bifurcation analysis and the regime of the aircraft.
 
 
 rule derive_mts:
+    """The amplitude equations with symbolic coefficients: the same for every aircraft, so outside results/<aircraft>/."""
     input:
         code=source_files("workflow/scripts/derive_mts.py"),
     output:
-        json="results/analysis/amplitude_equations.json",
+        json="results/shared/amplitude_equations.json",
     log:
-        "results/logs/derive_mts.log",
+        "results/shared/logs/derive_mts.log",
     benchmark:
-        "results/benchmarks/derive_mts.tsv"
+        "results/shared/benchmarks/derive_mts.tsv"
     script:
         "../scripts/derive_mts.py"
 
 
-rule analyse_mts:
+# A checkpoint: the regime and the onset it finds place the angles that the later rules simulate and draw.
+checkpoint analyse_mts:
     input:
         code=source_files("workflow/scripts/analyse_mts.py"),
         aircraft=rules.parse_appendix.output.json,
         coefficients=rules.derive_eom.output.json,
         amplitude_equations=rules.derive_mts.output.json,
+        linear=rules.analyse_linear.output.json,
     output:
-        csv="results/analysis/{reading}/parameters.csv",
-        md="results/analysis/{reading}/formulas.md",
-        summary="results/analysis/{reading}/summary.json",
+        csv=f"{RES}/analysis/{{reading}}/parameters.csv",
+        md=f"{RES}/analysis/{{reading}}/formulas.md",
+        summary=f"{RES}/analysis/{{reading}}/summary.json",
     params:
         grid=config["alpha0_grid"],
-        cases=config["cases_deg"],
+        angles={k: config[k] for k in ("figure_angles", "cases_deg", "continuation")},
     log:
-        "results/logs/analyse_mts/{reading}.log",
+        f"{RES}/logs/analyse_mts/{{reading}}.log",
     benchmark:
-        "results/benchmarks/analyse_mts/{reading}.tsv"
+        f"{RES}/benchmarks/analyse_mts/{{reading}}.tsv"
     script:
         "../scripts/analyse_mts.py"

@@ -5,16 +5,17 @@ rule continue_branch:
     input:
         code=source_files("workflow/scripts/continue_branch.py"),
         aircraft=rules.parse_appendix.output.json,
+        analysis=f"{RES}/analysis/{{reading}}/summary.json",
     output:
-        csv="results/continuation/{reading}/branch.csv",
-        floquet="results/continuation/{reading}/floquet.csv",
-        summary="results/continuation/{reading}/summary.json",
+        csv=f"{RES}/continuation/{{reading}}/branch.csv",
+        floquet=f"{RES}/continuation/{{reading}}/floquet.csv",
+        summary=f"{RES}/continuation/{{reading}}/summary.json",
     params:
         continuation=config["continuation"],
     log:
-        "results/logs/continue_branch/{reading}.log",
+        f"{RES}/logs/continue_branch/{{reading}}.log",
     benchmark:
-        "results/benchmarks/continue_branch/{reading}.tsv"
+        f"{RES}/benchmarks/continue_branch/{{reading}}.tsv"
     script:
         "../scripts/continue_branch.py"
 
@@ -23,17 +24,19 @@ rule compare_branch:
     input:
         code=source_files("workflow/scripts/compare_branch.py"),
         branch=rules.continue_branch.output.csv,
+        continuation=rules.continue_branch.output.summary,
         aircraft=rules.parse_appendix.output.json,
         coefficients=rules.derive_eom.output.json,
         amplitude_equations=rules.derive_mts.output.json,
-        simulations=lambda w: [f"results/simulations/{w.reading}/{angle_key(a)}.json"
-                               for a in config["continuation"]["sweep_deg"]],
+        simulations=lambda w: simulations(w.reading, "sweep_deg"),
     output:
-        csv="results/continuation/{reading}/comparison.csv",
-        summary="results/continuation/{reading}/comparison.json",
+        csv=f"{RES}/continuation/{{reading}}/comparison.csv",
+        summary=f"{RES}/continuation/{{reading}}/comparison.json",
     params:
         tolerance=config["continuation"]["tolerance"],
     log:
-        "results/logs/compare_branch/{reading}.log",
+        f"{RES}/logs/compare_branch/{{reading}}.log",
+    benchmark:
+        f"{RES}/benchmarks/compare_branch/{{reading}}.tsv"
     script:
         "../scripts/compare_branch.py"

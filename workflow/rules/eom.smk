@@ -6,9 +6,9 @@ rule parse_appendix:
         code=source_files("workflow/scripts/parse_appendix.py"),
         data=config["aircraft"],
     output:
-        json="results/aircraft/{reading}.json",
+        json=f"{RES}/aircraft/{{reading}}.json",
     log:
-        "results/logs/parse_appendix/{reading}.log",
+        f"{RES}/logs/parse_appendix/{{reading}}.log",
     script:
         "../scripts/parse_appendix.py"
 
@@ -18,13 +18,13 @@ rule derive_eom:
         code=source_files("workflow/scripts/derive_eom.py"),
         aircraft=rules.parse_appendix.output.json,
     output:
-        json="results/eom/{reading}/coefficients.json",
+        json=f"{RES}/eom/{{reading}}/coefficients.json",
     params:
         kinematics=config["kinematics"],
     log:
-        "results/logs/derive_eom/{reading}.log",
+        f"{RES}/logs/derive_eom/{{reading}}.log",
     benchmark:
-        "results/benchmarks/derive_eom/{reading}.tsv"
+        f"{RES}/benchmarks/derive_eom/{{reading}}.tsv"
     script:
         "../scripts/derive_eom.py"
 
@@ -33,14 +33,15 @@ rule tabulate_coefficients:
     input:
         code=source_files("workflow/scripts/tabulate_coefficients.py"),
         coefficients=rules.derive_eom.output.json,
+        aircraft=rules.parse_appendix.output.json,
+        analysis=f"{RES}/analysis/{{reading}}/summary.json",
     output:
-        csv="results/eom/{reading}/coefficients.csv",
-        md="results/eom/{reading}/coefficients.md",
+        csv=f"{RES}/eom/{{reading}}/coefficients.csv",
+        md=f"{RES}/eom/{{reading}}/coefficients.md",
     params:
         grid=config["alpha0_grid"],
-        cases=config["cases_deg"],
     log:
-        "results/logs/tabulate_coefficients/{reading}.log",
+        f"{RES}/logs/tabulate_coefficients/{{reading}}.log",
     script:
         "../scripts/tabulate_coefficients.py"
 
@@ -51,11 +52,10 @@ rule analyse_linear:
         aircraft=rules.parse_appendix.output.json,
         coefficients=rules.derive_eom.output.json,
     output:
-        json="results/eom/{reading}/linear.json",
+        json=f"{RES}/eom/{{reading}}/linear.json",
     params:
-        cases=config["cases_deg"],
-        configfile=CONFIGFILE,
+        grid=config["alpha0_grid"],
     log:
-        "results/logs/analyse_linear/{reading}.log",
+        f"{RES}/logs/analyse_linear/{{reading}}.log",
     script:
         "../scripts/analyse_linear.py"

@@ -1,21 +1,24 @@
-# One rule per figure notebook (workflow/notebooks/<name>.ipynb).
+# One rule per figure notebook (workflow/notebooks/<name>.ipynb), from FIGURE_NOTEBOOKS (common.smk):
 #
-# The including Snakefile defines, before `include: "workflow/rules/notebooks.smk"`,
+#     FIGURE_NOTEBOOKS = {"fig2": {"inputs": {"parameters_csv": "results/<aircraft>/analysis/R1/parameters.csv"},
+#                                  "params": {"alpha0_deg": <number or function of the wildcards>}}, ...}
 #
-#     FIGURE_NOTEBOOKS = {
-#         "fig2": {"data": ["data/f4_phantom.yaml"],              # extra inputs
-#                  "params": {"aircraft": "data/f4_phantom.yaml"}},  # extra papermill parameters
-#         ...
-#     }
-#
-# and each entry becomes rule <name> with outputs results/figures/<name>.{png,pdf,csv}
-# and results/notebooks/<name>.ipynb. The notebook always receives `output_stem`
-# and `data_csv` (see wingrock.notebooks.figure_parameters) and must write
-# <output_stem>.png/.pdf (wingrock.figures.save_figure) and <data_csv>.
-# Parameters are part of `params`, so changing one re-runs the figure.
+# Each entry becomes rule <name> with outputs results/<aircraft>/figures/<name>.{png,pdf,csv} and
+# results/<aircraft>/notebooks/<name>.ipynb. The notebook receives `output_stem`, `data_csv`, `reading`, each
+# named input under its own name and each extra parameter (see workflow/scripts/run_notebook.py), and must
+# write <output_stem>.png/.pdf (wingrock.figures.save_figure) and <data_csv>. Parameters are part of `params`,
+# so changing one re-runs the figure. Captions (workflow/report/<name>.rst) are Jinja templates that may use
+# snakemake.params.parameters and snakemake.params.caption.angles.
 
 from wingrock.notebooks import NOTEBOOK_DIR, figure_outputs, figure_parameters
-from wingrock.pipeline import source_files
+
+
+def _notebook_parameters(name, extra):
+    def parameters(wildcards):
+        values = {k: v(wildcards) if callable(v) else v for k, v in extra.items()}
+        return figure_parameters(name, RES, reading=R, **values)
+    return parameters
+
 
 for _name, _spec in FIGURE_NOTEBOOKS.items():
 
@@ -25,13 +28,17 @@ for _name, _spec in FIGURE_NOTEBOOKS.items():
         input:
             notebook=str(NOTEBOOK_DIR / f"{_name}.ipynb"),
             code=source_files("workflow/scripts/run_notebook.py", "figures"),
-            data=_spec.get("data", []),
+            **_spec["inputs"],
         output:
-            **{**figure_outputs(_name),
-               "png": report(figure_outputs(_name)["png"], caption=f"../report/{_name}.rst", category="Figures")},
+            **{**figure_outputs(_name, RES),
+               "png": report(figure_outputs(_name, RES)["png"], caption=f"../report/{_name}.rst", category="Figures")},
         log:
-            f"results/logs/{_name}.log",
+            f"{RES}/logs/{_name}.log",
+        benchmark:
+            f"{RES}/benchmarks/figures/{_name}.tsv"
         params:
-            parameters=figure_parameters(_name, **_spec.get("params", {})),
+            parameters=_notebook_parameters(_name, _spec.get("params", {})),
+            inputs=list(_spec["inputs"]),
+            caption=lambda w, angles=_spec.get("caption"): {"angles": angles(w) if angles else []},
         script:
             "../scripts/run_notebook.py"

@@ -8,14 +8,14 @@ rule simulate_case:
         coefficients=rules.derive_eom.output.json,
         amplitude_equations=rules.derive_mts.output.json,
     output:
-        json="results/simulations/{reading}/{alpha0}.json",
-        csv="results/simulations/{reading}/{alpha0}.csv",
+        json=f"{RES}/simulations/{{reading}}/{{alpha0}}.json",
+        csv=f"{RES}/simulations/{{reading}}/{{alpha0}}.csv",
     params:
         simulation=config["simulation"],
     log:
-        "results/logs/simulate_case/{reading}_{alpha0}.log",
+        f"{RES}/logs/simulate_case/{{reading}}_{{alpha0}}.log",
     benchmark:
-        "results/benchmarks/simulate_case/{reading}_{alpha0}.tsv"
+        f"{RES}/benchmarks/simulate_case/{{reading}}_{{alpha0}}.tsv"
     script:
         "../scripts/simulate_case.py"
 
@@ -25,10 +25,10 @@ rule benchmark_simulation:
         code=source_files("workflow/scripts/benchmark_simulation.py"),
         aircraft=rules.parse_appendix.output.json,
     output:
-        json="results/benchmarks/simulation/{reading}_{alpha0}.json",
+        json=f"{RES}/benchmarks/simulation/{{reading}}_{{alpha0}}.json",
     params:
         simulation=config["simulation"],
     log:
-        "results/logs/benchmark_simulation/{reading}_{alpha0}.log",
+        f"{RES}/logs/benchmark_simulation/{{reading}}_{{alpha0}}.log",
     script:
         "../scripts/benchmark_simulation.py"

@@ -1,25 +1,33 @@
-"""Rule analyse_linear: eigenvalues at the cases and the eigenvalue onset (summary part)."""
-from wingrock import aircraft, eom, linear, paper
-from wingrock.pipeline import ConfigError, angle_key, config_location, log, read_json, run_step, write_json
+"""Rule analyse_linear: the Dutch-roll eigenvalue over the alpha0 grid, its sign changes and the eigenvalue
+onset (summary part)."""
+import math
+
+import numpy as np
+
+from wingrock import aircraft, eom, linear, regime
+from wingrock.files import read_json, write_json
+from wingrock.pipeline import alpha0_grid, log, run_step
 
 
 def main(sm):
     ac = aircraft.load(sm.input.aircraft)
     lo, hi = ac.validity["alpha0_min"], ac.validity["alpha0_max"]
-    for a in sm.params.cases:
-        if not lo <= a <= hi:
-            where = config_location(sm.params.configfile, ["cases_deg", sm.params.cases.index(a)])
-            raise ConfigError(f"{where}: case alpha0 = {a} deg lies outside the validity range "
-                              f"[{lo:g}, {hi:g}] deg declared in {ac.source}")
     lin = linear.Linearisation(eom.from_dict(read_json(sm.input.coefficients)))
-    onset = lin.onset(lo, hi)
-    log.info("eigenvalue onset %.4f deg (paper %.2f)", onset, paper.ONSET_DEG)
-    cases = {}
-    for a in sm.params.cases:
-        dr = lin.dutch_roll(a)
-        cases[angle_key(a)] = {"omega1": lin.omega1(a), "Omega": lin.Omega(a), "dutch_roll": [dr.real, dr.imag],
-                               "eigenvalues": [[z.real, z.imag] for z in lin.eigenvalues(a)]}
-    write_json({"onset_deg": {"paper": paper.ONSET_DEG, "eigenvalue": onset}, "linear": cases}, sm.output.json)
+
+    def real_part(a):  # nan where the lateral mode is not oscillatory
+        try:
+            return lin.dutch_roll(a).real
+        except ValueError:
+            return math.nan
+
+    grid = alpha0_grid(sm.params.grid, ac.validity)
+    crossings = regime.crossings(real_part, lo, hi)
+    onset = next((c["alpha0_deg"] for c in crossings if c["direction"] == "up"), None)
+    log.info("Re(Dutch roll) changes sign at %s; eigenvalue onset %s deg",
+             [f"{c['alpha0_deg']:.4f} ({c['direction']})" for c in crossings] or "no angle", onset)
+    scan = {"alpha0_deg": [float(a) for a in grid], "dutch_roll_real": [real_part(a) for a in grid]}
+    write_json({"onset_deg": {"eigenvalue": onset}, "linear_scan": {**scan, "crossings": crossings}},
+               sm.output.json)
 
 
 run_step(main, snakemake)  # noqa: F821 - injected by Snakemake

@@ -1,61 +1,83 @@
-"""Rule analyse_mts: MTS parameters over alpha0, formulas, onset and checks (summary part)."""
-import csv
+"""Checkpoint analyse_mts: MTS parameters over alpha0, formulas, onset, checks, the regime and the angles
+placed from it (summary part)."""
+import math
 
 import numpy as np
 
-from wingrock import aircraft, analytic, eom, mts, predict
-from wingrock.pipeline import angle_key, log, read_json, run_step, write_json
+from wingrock import aircraft, analytic, angles, eom, mts, predict, regime
+from wingrock.files import read_json, write_json, write_table
+from wingrock.pipeline import alpha0_grid, angle_key, log, run_step
 
 
 def main(sm):
     ac = aircraft.load(sm.input.aircraft)
     amp = mts.AmplitudeEquations.from_dict(read_json(sm.input.amplitude_equations))
     P = predict.Predictor(ac, eom.from_dict(read_json(sm.input.coefficients)), amp)
-    grid = sm.params.grid
-    alphas = np.linspace(grid["start_deg"], grid["stop_deg"], grid["points"])
-    pars = [P.parameters(a) for a in alphas]
-    with open(sm.output.csv, "w", newline="", encoding="utf-8") as fh:
-        out = csv.writer(fh, lineterminator="\n")
-        out.writerow(["alpha0_deg", *predict.COLUMNS, "A1_lco"])
-        for a, par in zip(alphas, pars):
-            steady = analytic.steady_state(par)
-            out.writerow([f"{a:.4f}", *(f"{par[c]:.12g}" for c in predict.COLUMNS),
-                          f"{steady.beta_amp:.12g}" if steady.limit_cycle else ""])
+    lin = read_json(sm.input.linear)
+    lo, hi = ac.validity["alpha0_min"], ac.validity["alpha0_max"]
+    alphas = alpha0_grid(sm.params.grid, ac.validity)
+    pars = [P.parameters_or_none(a) for a in alphas]  # None where there is no Dutch roll: empty cells
+    steady = [None if par is None else analytic.steady_state(par) for par in pars]
+    write_table(sm.output.csv, {"alpha0_deg": alphas,
+                                **{c: [math.nan if par is None else par[c] for par in pars] for c in predict.COLUMNS},
+                                "A1_lco": [s.beta_amp if s is not None and s.limit_cycle else math.nan for s in steady]})
 
-    onset_mu, onset_eig = P.onset_mu(), P.linear.onset(ac.validity["alpha0_min"], ac.validity["alpha0_max"])
-    mu_grid = np.array([par["mu"] for par in pars])
-    two_re = np.array([2 * P.linear.dutch_roll(a).real for a in alphas])
-    p1_mts, p1_lyap = P.parameters(onset_eig)["p1"], P.p1_lyapunov(onset_eig)
-    log.info("mu onset %.4f deg, eigenvalue onset %.4f deg; p1 at the Hopf point: MTS %.5g, Lyapunov %.5g",
-             onset_mu, onset_eig, p1_mts, p1_lyap)
-    checks = {
-        "mu_vs_eigenvalue": {
-            "onset_difference_deg": onset_mu - onset_eig,
-            "max_abs_difference": float(np.max(np.abs(mu_grid - two_re))),
+    def mu(a):
+        par = P.parameters_or_none(a)
+        return math.nan if par is None else par["mu"]
+
+    mu_crossings = regime.crossings(mu, lo, hi)
+    onset_mu = next((c["alpha0_deg"] for c in mu_crossings if c["direction"] == "up"), None)
+    onset_eig = lin["onset_deg"]["eigenvalue"]
+    scan = lin["linear_scan"]
+    dutch_roll_real = [math.nan if x is None else x for x in scan["dutch_roll_real"]]
+    checks, p1_onset = {}, None
+    if onset_eig is not None:
+        p1_onset, p1_lyap = P.parameters(onset_eig)["p1"], P.p1_lyapunov(onset_eig)
+        log.info("p1 at the Hopf point %.4f deg: MTS %.5g, Lyapunov %.5g", onset_eig, p1_onset, p1_lyap)
+        checks["p1_vs_lyapunov"] = {"alpha0_deg": onset_eig, "p1_mts": p1_onset, "p1_lyapunov": p1_lyap,
+                                    "relative_difference": (p1_onset - p1_lyap) / abs(p1_lyap)}
+    mu_grid = np.array([math.nan if par is None else par["mu"] for par in pars])
+    two_re = 2 * np.interp(alphas, scan["alpha0_deg"], dutch_roll_real)
+    finite = np.isfinite(mu_grid) & np.isfinite(two_re)
+    if finite.any():
+        d, e = np.abs(mu_grid - two_re)[finite], two_re[finite]
+        checks["mu_vs_eigenvalue"] = {
+            "onset_difference_deg": None if None in (onset_mu, onset_eig) else onset_mu - onset_eig,
+            "max_abs_difference": float(np.max(d)),
             "max_relative_difference_where_abs_2re_gt_0.05": max(
-                (float(d / abs(e)) for d, e in zip(np.abs(mu_grid - two_re), two_re) if abs(e) > 0.05), default=None),
-            "over_deg": [float(alphas[0]), float(alphas[-1])]},
-        "p1_vs_lyapunov": {"alpha0_deg": onset_eig, "p1_mts": p1_mts, "p1_lyapunov": p1_lyap,
-                           "relative_difference": (p1_mts - p1_lyap) / abs(p1_lyap)},
-    }
-    linear, cases = {}, {}
-    values = {}
-    for a in sm.params.cases:
-        par = P.parameters(a)
-        steady = analytic.steady_state(par)
+                (float(x / abs(y)) for x, y in zip(d, e) if abs(y) > 0.05), default=None),
+            "over_deg": [float(alphas[0]), float(alphas[-1])]}
+    found = regime.classify(scan["alpha0_deg"], dutch_roll_real, scan["crossings"], mu_crossings, p1_onset,
+                            (lo, hi))
+    placed = angles.place(sm.params.angles, ac.stated, found, (lo, hi))
+    log.info("regime %s; mu onset %s deg; angles %s", found["regime"], onset_mu, placed)
+
+    linear, cases, values = {}, {}, {}
+    for a in placed["cases_deg"]:
+        key = angle_key(a)
+        eigenvalues = P.linear.eigenvalues(a)
+        linear[key] = {"eigenvalues": [[z.real, z.imag] for z in eigenvalues]}
+        par = P.parameters_or_none(a)
+        if par is None:
+            cases[key] = {"p1": None, "analytic": vars(analytic.Steady(False, None, None, None, None))}
+            continue
+        dr = P.linear.dutch_roll(a)
         values[a] = par
-        linear[angle_key(a)] = {"mu": par["mu"]}
-        cases[angle_key(a)] = {"p1": par["p1"], "analytic": {
-            "limit_cycle": steady.limit_cycle, "beta_amp": steady.beta_amp, "phi_amp": steady.phi_amp,
-            "theta_mean": steady.theta_mean, "lateral_freq": steady.lateral_freq}}
-    write_json({"onset_deg": {"mts_mu": onset_mu}, "linear": linear, "cases": cases, "checks": checks},
-               sm.output.summary)
+        linear[key].update(mu=par["mu"], omega1=par["omega1"], Omega=par["Omega"], dutch_roll=[dr.real, dr.imag])
+        cases[key] = {"p1": par["p1"], "analytic": vars(analytic.steady_state(par))}
+    summary = {"onset_deg": {"mts_mu": onset_mu}, "regime": found["regime"], "statements": found["statements"],
+               "regime_details": {k: found[k] for k in ("crossings", "no_dutch_roll_deg", "supercritical")},
+               "angles": placed, "linear": linear, "cases": cases, "checks": checks}
+    if ac.stated:
+        summary["stated"] = ac.stated
+    write_json(summary, sm.output.summary)
     with open(sm.output.md, "w", encoding="utf-8") as fh:
         fh.write(amp.to_markdown(f"Amplitude equations (multiple time scales), reading {ac.reading}"))
-        fh.write("\n## Values\n\n| parameter | " + " | ".join(f"{a:.1f} deg" for a in sm.params.cases) + " |\n")
-        fh.write("|---|" + "---|" * len(sm.params.cases) + "\n")
+        fh.write("\n## Values\n\n| parameter | " + " | ".join(f"{a:.1f} deg" for a in values) + " |\n")
+        fh.write("|---|" + "---|" * len(values) + "\n")
         for c in predict.COLUMNS:
-            fh.write(f"| {c} | " + " | ".join(f"{values[a][c]:.6g}" for a in sm.params.cases) + " |\n")
+            fh.write(f"| {c} | " + " | ".join(f"{values[a][c]:.6g}" for a in values) + " |\n")
 
 
 run_step(main, snakemake)  # noqa: F821 - injected by Snakemake

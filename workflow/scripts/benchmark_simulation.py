@@ -2,7 +2,8 @@
 import math
 
 from wingrock import aircraft, cases, eom, simulate
-from wingrock.pipeline import log, run_step, write_json
+from wingrock.files import write_json
+from wingrock.pipeline import log, run_step
 
 
 def main(sm):

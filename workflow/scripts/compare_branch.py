@@ -1,8 +1,15 @@
-"""Rule compare_branch: analytic amplitude against the continued branch and long simulations."""
+"""Rule compare_branch: analytic amplitude against the continued branch and long simulations.
+
+The analytic amplitude is Eq. 49, sqrt(-mu/(2 p1)), wherever it is real: the stable cycle above a
+supercritical onset, the unstable one below a subcritical onset; the branch is compared on the side it lies.
+"""
+import math
+
 import numpy as np
 
 from wingrock import aircraft, eom, mts, predict
-from wingrock.pipeline import log, read_json, read_table, run_step, write_json, write_table
+from wingrock.files import read_json, read_table, write_json, write_table
+from wingrock.pipeline import log, run_step
 
 
 def longest_run(a, ok):
@@ -19,35 +26,46 @@ def longest_run(a, ok):
 
 
 def main(sm):
+    tolerance = sm.params.tolerance
+    if read_json(sm.input.continuation)["continuation"]["orbits"] == 0:
+        write_table(sm.output.csv, {c: [] for c in ("alpha0_deg", "beta_amp_continuation", "beta_amp_analytic",
+                                                    "relative_error", "stable")})
+        write_json({"continuation": {"analytic_within_tolerance_deg": None, "tolerance": tolerance, "sweep": {}}},
+                   sm.output.summary)
+        return
     branch = read_table(sm.input.branch)
+    order = np.argsort(branch["alpha0_deg"])  # a subcritical branch is continued towards smaller alpha0
+    branch = {k: v[order] for k, v in branch.items()}
     if not np.all(np.diff(branch["alpha0_deg"]) > 0):
         raise ValueError(f"{sm.input.branch}: the branch folds back in alpha0; the comparison needs a "
                          "single-valued amplitude")
     P = predict.Predictor(aircraft.load(sm.input.aircraft), eom.from_dict(read_json(sm.input.coefficients)),
                           mts.AmplitudeEquations.from_dict(read_json(sm.input.amplitude_equations)))
 
-    def amplitude(alpha0):  # Eq. 49; nan where no stable cycle is predicted
-        s = P.steady(alpha0)
-        return s.beta_amp if s.limit_cycle else np.nan
+    def amplitude(alpha0):  # Eq. 49, stable or unstable cycle; nan where it is not real
+        par = P.parameters_or_none(alpha0)
+        ratio = math.nan if par is None or par["p1"] == 0 else -par["mu"] / (2 * par["p1"])
+        return math.sqrt(ratio) if ratio > 0 else math.nan
 
     a = branch["alpha0_deg"]
     analytic = np.array([amplitude(x) for x in a])
     error = (analytic - branch["beta_amp"]) / branch["beta_amp"]
     write_table(sm.output.csv, {"alpha0_deg": a, "beta_amp_continuation": branch["beta_amp"],
-                                        "beta_amp_analytic": analytic, "relative_error": error,
-                                        "stable": branch["stable"]})
-    limit = longest_run(a, np.abs(error) <= sm.params.tolerance)
+                                "beta_amp_analytic": analytic, "relative_error": error,
+                                "stable": branch["stable"]})
+    limit = longest_run(a, np.abs(error) <= tolerance)
     points = {}
     for path in sm.input.simulations:
         (key, case), = read_json(path)["cases"].items()
         sim = case["numerical"]
-        cont = float(np.interp(float(key), a, branch["beta_amp"]))
+        inside = a[0] <= float(key) <= a[-1]
+        analytic_amp = amplitude(float(key))
         points[key] = {"simulation_beta_amp": sim.get("beta_amp") if sim["limit_cycle"] else None,
-                       "continuation_beta_amp": cont,
-                       "analytic_beta_amp": amplitude(float(key)),
+                       "continuation_beta_amp": float(np.interp(float(key), a, branch["beta_amp"])) if inside else None,
+                       "analytic_beta_amp": None if math.isnan(analytic_amp) else analytic_amp,
                        "simulation_status": sim["status"]}
-    log.info("analytic amplitude within %.0f%% of the continued branch over %s deg", 100 * sm.params.tolerance, limit)
-    write_json({"continuation": {"analytic_within_tolerance_deg": limit, "tolerance": sm.params.tolerance,
+    log.info("analytic amplitude within %.0f%% of the continued branch over %s deg", 100 * tolerance, limit)
+    write_json({"continuation": {"analytic_within_tolerance_deg": limit, "tolerance": tolerance,
                                  "sweep": points}}, sm.output.summary)
 
 

@@ -1,23 +1,39 @@
-"""Rule continue_branch: AUTO continuation of the full model's wing-rock branch (xpplab)."""
+"""Rule continue_branch: AUTO continuation of the full model's wing-rock branch (xpplab).
+
+Without an onset there is no branch to follow: the files are written empty (header only) and the summary
+says so. A subcritical branch (p1 > 0) is the unstable one, followed below the onset.
+"""
 import numpy as np
 
 from wingrock import aircraft, continuation, eom
+from wingrock.files import read_json, write_json, write_table
+from wingrock.pipeline import log, run_step
 
-from wingrock.pipeline import log, run_step, write_json, write_table
+#: Columns of branch.csv: the states whose amplitudes and means are tabulated.
+AMPLITUDES, MEANS = ["beta", "phi", "theta"], ["theta"]
 
 
 def main(sm):
     ac = aircraft.load(sm.input.aircraft)
-    cfg = sm.params.continuation
-    rhs = eom.as_floats(eom.full_model(ac))
+    cfg, orbit_range = sm.params.continuation, read_json(sm.input.analysis)["angles"]["orbit_range_deg"]
+    if orbit_range is None:
+        log.info("no onset in the validity range: nothing to continue")
+        empty = {c: [] for c in ("alpha0_deg", "period", *(f"{s}_amp" for s in AMPLITUDES),
+                                 *(f"{s}_mean" for s in MEANS), "stable")}
+        write_table(sm.output.csv, empty, exact=True)
+        write_table(sm.output.floquet, {"alpha0_deg": []})
+        write_json({"onset_deg": {"continuation": None},
+                    "continuation": {"hopf_deg": None, "orbits": 0, "range_deg": None, "stable_everywhere": None,
+                                     "branch": "none"}}, sm.output.summary)
+        return
     result = continuation.hopf_continuation(
-        eom.Y, rhs, eom.a0, (ac.validity["alpha0_min"], ac.validity["alpha0_max"]),
-        (cfg["orbit_min_deg"], cfg["orbit_max_deg"]), names=[str(s) for s in eom.Y],
-        orbit_dsmax=cfg["orbit_dsmax"], timeout=cfg["timeout_s"])
+        eom.Y, eom.as_floats(eom.full_model(ac)), eom.a0, (ac.validity["alpha0_min"], ac.validity["alpha0_max"]),
+        orbit_range, names=[str(s) for s in eom.Y], orbit_dsmax=cfg["orbit_dsmax"], timeout=cfg["timeout_s"])
     hopf = result.hopf[0].alpha0_deg
-    log.info("Hopf point at %.6f deg; %d orbits over [%.3f, %.3f] deg", hopf, len(result.alpha0_deg),
-             result.alpha0_deg.min(), result.alpha0_deg.max())
-    result.to_csv(sm.output.csv, amplitudes=["beta", "phi", "theta"], means=["theta"])
+    kind = "stable" if result.stable.all() else "unstable" if not result.stable.any() else "mixed"
+    log.info("Hopf point at %.6f deg; %d orbits over [%.3f, %.3f] deg (%s)", hopf, len(result.alpha0_deg),
+             result.alpha0_deg.min(), result.alpha0_deg.max(), kind)
+    write_table(sm.output.csv, result.columns(amplitudes=AMPLITUDES, means=MEANS), exact=True)
     # Floquet multipliers of every orbit, sorted by modulus (one is the trivial multiplier 1)
     mult = np.array([sorted(m, key=abs, reverse=True) for m in result.multipliers])
     columns = {"alpha0_deg": result.alpha0_deg}
@@ -27,7 +43,7 @@ def main(sm):
     write_json({"onset_deg": {"continuation": hopf},
                 "continuation": {"hopf_deg": hopf, "orbits": int(len(result.alpha0_deg)),
                                  "range_deg": [float(result.alpha0_deg.min()), float(result.alpha0_deg.max())],
-                                 "stable_everywhere": bool(result.stable.all())}}, sm.output.summary)
+                                 "stable_everywhere": bool(result.stable.all()), "branch": kind}}, sm.output.summary)
 
 
 run_step(main, snakemake)  # noqa: F821 - injected by Snakemake

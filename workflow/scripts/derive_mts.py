@@ -2,7 +2,8 @@
 import time
 
 from wingrock import mts
-from wingrock.pipeline import log, run_step, write_json
+from wingrock.files import write_json
+from wingrock.pipeline import log, run_step
 
 
 def main(sm):

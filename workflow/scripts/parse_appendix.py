@@ -1,6 +1,7 @@
 """Rule parse_appendix: the aircraft data file, one reading -> results/aircraft/<reading>.json."""
 from wingrock import aircraft
-from wingrock.pipeline import log, run_step, write_json
+from wingrock.files import write_json
+from wingrock.pipeline import log, run_step
 
 
 def main(sm):

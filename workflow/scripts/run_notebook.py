@@ -1,7 +1,7 @@
 """Snakemake `script:` for the figure rules of workflow/rules/notebooks.smk.
 
-Executes input.notebook with params.parameters (papermill, kernel python3) in the
-Snakemake working directory (the repository root) and writes the normalized
+Executes input.notebook with params.parameters and the named inputs listed in params.inputs (papermill,
+kernel python3) in the Snakemake working directory (the repository root) and writes the normalized
 executed notebook to output.notebook; the notebook itself writes the figure files.
 """
 
@@ -9,10 +9,8 @@ from pathlib import Path
 
 from wingrock.notebooks import execute_notebook
 
-execute_notebook(
-    snakemake.input.notebook,  # noqa: F821  (injected by Snakemake)
-    snakemake.output.notebook,  # noqa: F821
-    snakemake.params.parameters,  # noqa: F821
-    cwd=Path.cwd(),
-    log=snakemake.log[0],  # noqa: F821
-)
+sm = snakemake  # noqa: F821  (injected by Snakemake)
+inputs = {name: (list(sm.input[name]) if not isinstance(sm.input[name], str) else sm.input[name])
+          for name in sm.params.inputs}
+execute_notebook(sm.input.notebook, sm.output.notebook, {**sm.params.parameters, **inputs},
+                 cwd=Path.cwd(), log=sm.log[0])

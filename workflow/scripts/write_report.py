@@ -1,12 +1,14 @@
-"""Rule write_report: the replication report (paper beside ours, every reading)."""
-from wingrock import report
-from wingrock.pipeline import read_json, run_step
+"""Rule write_report: the report of the aircraft (its regime, its numbers, stated results beside ours)."""
+from wingrock import aircraft, report
+from wingrock.files import read_json
+from wingrock.pipeline import run_step
 
 
 def main(sm):
     summaries = {r: read_json(p) for r, p in zip(sm.params.readings, sm.input.summaries)}
+    ac = aircraft.load(sm.input.aircraft)
     with open(sm.output[0], "w", encoding="utf-8") as fh:
-        fh.write(report.markdown(summaries, sm.params.cases))
+        fh.write(report.markdown(summaries, ac.source, ac.name))
 
 
 run_step(main, snakemake)  # noqa: F821 - injected by Snakemake

@@ -1,0 +1,57 @@
+# Configuration checks, result paths, the angles of each reading and the table of figure notebooks.
+from pathlib import Path
+
+from snakemake.utils import validate
+
+from wingrock.files import read_json
+from wingrock.pipeline import angle_key, check_config, source_files
+
+CONFIGFILE = workflow.configfiles[-1]
+# check_config names the file and line of a rejected key; validate() then applies the same schema.
+check_config(config, "config/schema.yaml", CONFIGFILE)
+validate(config, "../../config/schema.yaml")
+
+wildcard_constraints:
+    reading="[A-Za-z0-9_]+",
+    alpha0="[0-9]+\\.[0-9]",
+
+#: Everything built for the configured aircraft lives under results/<data file stem>/.
+AIRCRAFT = Path(config["aircraft"]).stem
+RES = f"results/{AIRCRAFT}"
+#: The reading behind summary.json and the figures.
+R = config["reading"]
+
+
+def angles(reading):
+    """Figure angles, simulated cases, sweep and orbit range of a reading (wingrock.angles), placed by the
+    checkpoint analyse_mts from the computed onset and the configuration."""
+    return read_json(checkpoints.analyse_mts.get(reading=reading).output.summary)["angles"]
+
+
+def simulations(reading, key, ext="json"):
+    """The simulate_case outputs of a reading at the angles under ``key`` (cases_deg or sweep_deg)."""
+    return [f"{RES}/simulations/{reading}/{angle_key(a)}.{ext}" for a in angles(reading)[key]]
+
+
+def history(key):
+    """The stored time history of the selected reading at the figure angle ``key``."""
+    return lambda w: f"{RES}/simulations/{R}/{angle_key(angles(R)[key])}.csv"
+
+
+# One papermill-executed notebook per figure (workflow/rules/notebooks.smk). "inputs" are named inputs of the
+# rule, passed to the notebook as parameters of the same name; "params" are further parameters and "caption"
+# the figure angles its caption states (functions of the wildcards allowed).
+ANALYSIS = f"{RES}/analysis/{R}"
+CONTINUATION = f"{RES}/continuation/{R}"
+FIGURE_NOTEBOOKS = {
+    **{name: {"inputs": {"parameters_csv": f"{ANALYSIS}/parameters.csv"},
+              "params": {"alpha0_deg": lambda w: angles(R)["limit_cycle_deg"]}} for name in ("fig2", "fig3")},
+    "fig4": {"inputs": {"parameters_csv": f"{ANALYSIS}/parameters.csv", "analysis_json": f"{ANALYSIS}/summary.json"}},
+    "fig5": {"inputs": {"histories": lambda w: [history(k)(w) for k in ("stable_deg", "unstable_deg")]},
+             "caption": lambda w: [angle_key(angles(R)[k]) for k in ("stable_deg", "unstable_deg")]},
+    **{name: {"inputs": {"history": history("limit_cycle_deg")},
+              "caption": lambda w: [angle_key(angles(R)["limit_cycle_deg"])]} for name in ("fig6", "fig7")},
+    "fig_bifurcation": {"inputs": {"branch_csv": f"{CONTINUATION}/branch.csv",
+                                   "comparison_csv": f"{CONTINUATION}/comparison.csv",
+                                   "comparison_json": f"{CONTINUATION}/comparison.json"}},
+}
