@@ -1,15 +1,21 @@
-"""The appendix data file: parsing both readings and every validation error on a bad file."""
+"""The appendix data file: both readings, the [stated] section, truncation, editor variants, bad values.
 
+The bad-value cases themselves are the data-file rows of the corpus in tests/bad_inputs.py.
+"""
+
+import random
 import re
 from pathlib import Path
 
 import pytest
 import sympy as sp
 
-from wingrock import aircraft
+from bad_inputs import CASES, TEXT
+from wingrock import aircraft, paper
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "generic_fighter.txt"
-TEXT = DATA.read_text(encoding="utf-8")
+CLEAN = aircraft.parse(DATA, "R1")
+DATA_CASES = [c for c in CASES if c.data is not None]
 
 
 def test_readings_share_terms_and_differ_where_the_note_says():
@@ -34,57 +40,106 @@ def test_default_reading_is_the_first_declared():
 
 
 def test_every_garbled_term_carries_raw_glyphs():
-    ac = aircraft.parse(DATA, "R1")
-    for terms in ac.moments.values():
+    for terms in CLEAN.moments.values():
         for t in terms:
             assert t.raw, f"line {t.line} has no raw OCR glyphs"
 
 
-def _bad(tmp_path, old, new, count=1):
-    assert old in TEXT, old
-    path = tmp_path / "bad.txt"
-    path.write_text(TEXT.replace(old, new, count), encoding="utf-8")
-    return path
-
-
-def _line_of(text):
-    return next(i for i, line in enumerate(TEXT.splitlines(), 1) if text in line)
-
-
-@pytest.mark.parametrize("old, new, message", [
-    ("0.4            beta^3", "0.4            gamma^3", "unknown symbol 'gamma'"),
-    ("0.4            beta^3", "0.4x           beta^3", "coefficient '0.4x' is not a number"),
-    ("0.4            beta^3", "0.4            beta^2", "symmetry violation: C_l must be odd"),
-    ("0.26           beta^2", "0.26           beta^3", "symmetry violation: C_m must be even"),
-    ("-0.3           r   ", "-0.3           r^2 ", "symmetry violation: C_n must be odd"),
-    ("Iyy = 162700 kg m^2", "Iyy = -162700 kg m^2", "Iyy = -162700 must be positive"),
-    ("Ixz = 6780 kg m^2", "Ixz = 90000 kg m^2", "is not positive definite"),
-    ("V = 100 m/s", "V = 100 km/h", "unit 'km/h'"),
-    ("b = 12 m", "b = twelve m", "b 'twelve' is not a number"),
-    ("0.05           r                  -    *", "0.05           r                  -    R3", "reading 'R3' is not declared"),
-    ("1.6            alpha*beta", "1.6            alpha*beta^x", "power 'x'"),
-])
-def test_bad_value_names_file_line_and_value(tmp_path, old, new, message):
-    path = _bad(tmp_path, old, new)
-    line = _line_of(old.split("   ")[0] if "=" in old else old)
-    with pytest.raises(aircraft.AircraftDataError, match=re.escape(message)) as err:
-        aircraft.parse(path, "R1")
-    assert str(err.value).startswith(f"{path}:{line}:"), str(err.value)
-
-
-def test_missing_field_is_named(tmp_path):
-    path = _bad(tmp_path, "rho = 1.225 kg/m^3\n", "")
-    with pytest.raises(aircraft.AircraftDataError, match=r"missing field 'rho' in section \[flight\]"):
-        aircraft.parse(path)
-
-
 def test_unknown_reading_is_named():
-    with pytest.raises(aircraft.AircraftDataError, match="unknown reading 'R9'"):
+    with pytest.raises(aircraft.AircraftDataError, match=re.escape("unknown reading (declared: R1, R2) ('R9')")):
         aircraft.parse(DATA, "R9")
 
 
-def test_unknown_section_and_malformed_term(tmp_path):
-    with pytest.raises(aircraft.AircraftDataError, match=r"unknown section \[C_x\]"):
-        aircraft.parse(_bad(tmp_path, "[C_n]", "[C_x]"))
-    with pytest.raises(aircraft.AircraftDataError, match="a term needs"):
-        aircraft.parse(_bad(tmp_path, '-0.3           r                  -    *         "— 0.3r"', "-0.3 r"))
+def test_stated_section_holds_the_papers_statements_and_paper_reads_it():
+    assert CLEAN.stated == {"onset_deg": 29.23, "stable_deg": 29.1, "wing_rock_deg": 29.4, "limit_cycle_deg": 31.0,
+                            "initial_beta": 0.058, "initial_phi": 0.1, "initial_theta": 0.03}
+    assert (paper.ONSET_DEG, paper.STABLE_DEG, paper.WING_ROCK_DEG, paper.LIMIT_CYCLE_DEG) == (29.23, 29.1, 29.4, 31.0)
+    assert aircraft.Aircraft.from_dict(CLEAN.to_dict()) == CLEAN
+
+
+def _section(text, name):
+    """``text`` without the [name] section (its header, comments and fields up to the next blank line)."""
+    start = text.index(f"\n[{name}]\n")
+    return text[:start] + text[text.index("\n\n", start + 1):]
+
+
+def test_stated_section_and_each_field_are_optional(tmp_path):
+    path = tmp_path / "own.txt"
+    path.write_text(_section(TEXT, "stated"), encoding="utf-8")
+    own = aircraft.parse(path)
+    assert own.stated == {} and aircraft.Aircraft.from_dict(own.to_dict()).stated == {}
+    no_attitude = re.sub(r"initial_\w+ = .*\n", "", TEXT)
+    path.write_text(no_attitude.replace("stable_deg = 29.1 deg", "# no stable angle"), encoding="utf-8")
+    assert set(aircraft.parse(path).stated) == {"onset_deg", "wing_rock_deg", "limit_cycle_deg"}
+    old = {k: v for k, v in CLEAN.to_dict().items() if k != "stated"}  # a JSON written before [stated]
+    assert aircraft.Aircraft.from_dict(old).stated == {}
+
+
+@pytest.mark.parametrize("case", DATA_CASES, ids=[c.id for c in DATA_CASES])
+def test_bad_data_file_names_file_line_and_value(tmp_path, case):
+    path = tmp_path / "bad.txt"
+    path.write_text(case.data(TEXT), encoding="utf-8")
+    with pytest.raises(aircraft.AircraftDataError) as err:
+        aircraft.parse(path, "R1")
+    assert str(err.value) == case.message.replace("{data}", str(path))
+
+
+def _cut_offsets():
+    """Every line end after the header, and a sample of byte offsets, of the shipped file."""
+    data = TEXT.encode("utf-8")
+    header = data.index(b"\n[aircraft]")
+    ends = [i + 1 for i in range(header, len(data) - 1) if data[i] == ord("\n")]
+    sample = random.Random(10).sample(range(header, len(data) - len(b"[end]\n")), 150)
+    return sorted(set(ends + sample))
+
+
+def test_a_file_cut_anywhere_fails_at_the_line_where_it_ends(tmp_path):
+    data = TEXT.encode("utf-8")
+    path = tmp_path / "cut.txt"
+    for offset in _cut_offsets():
+        path.write_bytes(data[:offset])
+        lines = data[:offset].decode("utf-8", "replace").split("\n")
+        last = len(lines) - (lines[-1] == "")
+        with pytest.raises(aircraft.AircraftDataError) as err:
+            aircraft.parse(path)
+        assert str(err.value).startswith(f"{path}:{last}: "), (offset, str(err.value))
+
+
+@pytest.mark.parametrize("variant", ["crlf", "trailing_spaces", "tabs", "comments_anywhere", "bom", "all"])
+def test_text_an_editor_may_produce_parses_the_same(tmp_path, variant):
+    edits = {
+        "crlf": lambda t: t.replace("\n", "\r\n"),
+        "trailing_spaces": lambda t: t.replace("\n", "   \n"),
+        "tabs": lambda t: re.sub(r"(?<=\S)  +(?=\S)", "\t", t).replace(" = ", "\t=\t"),
+        "comments_anywhere": lambda t: "# first line\n" + t.replace("\n", "\n   # a comment\n\t# another\n"),
+        "bom": lambda t: "\ufeff" + t,
+    }
+    text = TEXT
+    for name, edit in edits.items():
+        if variant in (name, "all"):
+            text = edit(text)
+    path = tmp_path / "edited.txt"
+    path.write_bytes(text.encode("utf-8"))
+    assert _content(aircraft.parse(path, "R1")) == _content(CLEAN)
+
+
+def _content(ac):
+    """What a parse yields, less where it was read from (the file name; term lines move with comments)."""
+    out = {**ac.to_dict(), "source": None}
+    out["moments"] = {m: [{**t, "line": None} for t in terms] for m, terms in out["moments"].items()}
+    return out
+
+
+def test_a_file_that_is_not_utf8_names_the_line(tmp_path):
+    path = tmp_path / "latin1.txt"
+    path.write_bytes(TEXT.replace("generic fighter (", "générique (").encode("latin-1", "replace"))
+    with pytest.raises(aircraft.AircraftDataError) as err:
+        aircraft.parse(path)
+    assert str(err.value).startswith(f"{path}:{TEXT.splitlines().index('[aircraft]') + 2}: not UTF-8 text (byte 0x")
+
+
+def test_a_file_of_comments_only_says_so(tmp_path):
+    path = tmp_path / "comments.txt"
+    path.write_text(TEXT[:TEXT.index("[aircraft]")], encoding="utf-8")
+    with pytest.raises(aircraft.AircraftDataError, match="the file has only comments, no data"):
+        aircraft.parse(path)

@@ -3,15 +3,20 @@
 The data file is plain text that a person can check against the paper line by line
 (``data/generic_fighter.txt`` documents the format in its header). Each polynomial term carries
 the OCR glyphs it was read from and, when the OCR garbled it, a reading id; a line belongs to
-every reading (``*``) or to a list of readings, so one file holds R1, R2, ... side by side.
+every reading (``*``) or to a list of readings, so one file holds R1, R2, ... side by side. An
+optional ``[stated]`` section holds what the paper states for its aircraft (onset, stable and
+wing-rock angles, limit-cycle angle, initial attitude).
 
 :func:`parse` reads a file for one reading and validates it; every error names the file, the
-line and the offending value.
+line and the offending value. A file must close with an ``[end]`` line, so a file cut at any
+byte is an error at the line where it ends. The plausible ranges below are the one place where
+the accepted values are stated.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import os
 import re
 import shlex
@@ -20,6 +25,11 @@ from pathlib import Path
 
 import sympy as sp
 
+from .errors import InputError
+
+__all__ = ["SYMBOLS", "LATERAL", "MOMENT_PARITY", "SCALARS", "STATED", "RANGES", "MAX_COEFFICIENT",
+           "END_MARKER", "AircraftDataError", "Term", "Aircraft", "parse", "load"]
+
 #: Symbols a monomial may use (the rates are non-dimensional: p b/2V, q c/2V, ...).
 SYMBOLS = ("a0", "alpha", "alphadot", "beta", "betadot", "p", "q", "r")
 #: Variables whose effect on the spanwise angle of attack is antisymmetric (paper, after Eq. 6).
@@ -27,23 +37,52 @@ LATERAL = ("beta", "betadot", "p", "r")
 #: Required parity of each moment in the lateral variables: C_l, C_n odd, C_m even.
 MOMENT_PARITY = {"C_l": 1, "C_m": 0, "C_n": 1}
 
-#: Scalar fields: section -> {name: unit}.
+#: Required scalar fields: section -> {name: unit}.
 SCALARS = {
     "inertia": {"Ixx": "kg m^2", "Iyy": "kg m^2", "Izz": "kg m^2", "Ixz": "kg m^2"},
     "geometry": {"b": "m", "c": "m", "S": "m^2"},
     "flight": {"rho": "kg/m^3", "V": "m/s", "g": "m/s^2"},
     "validity": {"alpha0_min": "deg", "alpha0_max": "deg"},
 }
+#: The optional section of the paper's stated results: every field optional, the initial attitude
+#: all three or none; stated angles must lie in the validity range.
+STATED = {
+    "onset_deg": "deg", "stable_deg": "deg", "wing_rock_deg": "deg", "limit_cycle_deg": "deg",
+    "initial_beta": "rad", "initial_phi": "rad", "initial_theta": "rad",
+}
+_INITIAL = ("initial_beta", "initial_phi", "initial_theta")
+_STATED_ANGLES = tuple(name for name, unit in STATED.items() if unit == "deg")
+_FIELDS = {**SCALARS, "stated": STATED}
+
+#: Plausible values, open intervals lo < value < hi, in the units of SCALARS / STATED. They catch
+#: typos and absurd numbers (an exponent too many, a sign), not unit confusions:
+#: inertias from a 2 m model aircraft (~1 kg m^2) to the largest transports (Izz ~ 1e8 kg m^2);
+#: span up to 100 m (A380: 80 m), chord up to 30 m, area up to 2000 m^2 (A380: 845 m^2); density
+#: from ~30 km altitude (0.018 kg/m^3) to below sea level in cold air (< 2 kg/m^3); speed up to
+#: 1000 m/s; gravity from the Moon (1.6 m/s^2) to 30 m/s^2; angles of attack strictly between 0 and
+#: 90 deg; the initial attitude within +-1.5 rad (as config/schema.yaml).
+RANGES = {
+    "Ixx": (1e-1, 1e9), "Iyy": (1e-1, 1e9), "Izz": (1e-1, 1e9), "Ixz": (-1e9, 1e9),
+    "b": (0.1, 100.0), "c": (0.01, 30.0), "S": (0.01, 2000.0),
+    "rho": (0.01, 2.0), "V": (1.0, 1000.0), "g": (1.0, 30.0),
+    **{name: (0.0, 90.0) for name in ("alpha0_min", "alpha0_max", *_STATED_ANGLES)},
+    **{name: (-1.5, 1.5) for name in _INITIAL},
+}
+#: Largest accepted |coefficient| of a moment term (the Appendix's largest is 8.02): a larger one is
+#: a typo, and would overflow the simulation instead of failing here with its line.
+MAX_COEFFICIENT = 1e3
+#: The line that closes every data file; without it the file was cut.
+END_MARKER = "[end]"
+
 _TEXT_SECTIONS = ("aircraft", "readings")
 _FACTOR = re.compile(r"^([A-Za-z_][A-Za-z_0-9]*)(?:\^(.+))?$")
 
 
-class AircraftDataError(ValueError):
+class AircraftDataError(InputError):
     """A data file that cannot be used; the message names file, line and value."""
 
-    def __init__(self, path, line, message):
-        where = f"{path}:{line}" if line else f"{path}"
-        super().__init__(f"{where}: {message}")
+    def __init__(self, path, line, what, value=None):
+        super().__init__(f"{path}:{line}" if line else f"{path}", what, value)
         self.path, self.line = str(path), line
 
 
@@ -62,9 +101,12 @@ class Term:
         return sum(self.powers.get(s, 0) for s in LATERAL)
 
 
+_DATA_FIELDS = ("source", "reading", "name", "readings", "inertia", "geometry", "flight", "validity", "stated")
+
+
 @dataclass
 class Aircraft:
-    """Parsed and validated aircraft data for one reading."""
+    """Parsed and validated aircraft data for one reading; ``stated`` is empty without a [stated] section."""
 
     source: str
     reading: str
@@ -74,11 +116,11 @@ class Aircraft:
     geometry: dict[str, float]
     flight: dict[str, float]
     validity: dict[str, float]
+    stated: dict[str, float] = field(default_factory=dict)
     moments: dict[str, list[Term]] = field(default_factory=dict)
 
     def to_dict(self) -> dict:
-        out = {k: getattr(self, k) for k in
-               ("source", "reading", "name", "readings", "inertia", "geometry", "flight", "validity")}
+        out = {k: getattr(self, k) for k in _DATA_FIELDS}
         out["moments"] = {
             m: [{"coefficient": t.coefficient, "monomial": t.monomial, "powers": t.powers,
                  "id": t.id, "raw": t.raw, "line": t.line} for t in terms]
@@ -89,8 +131,7 @@ class Aircraft:
     def from_dict(cls, d: dict) -> "Aircraft":
         moments = {m: [Term(t["coefficient"], dict(t["powers"]), t["monomial"], t["id"], t["raw"],
                             t["line"]) for t in terms] for m, terms in d["moments"].items()}
-        return cls(d["source"], d["reading"], d["name"], d["readings"], d["inertia"], d["geometry"],
-                   d["flight"], d["validity"], moments)
+        return cls(**{k: d.get(k, {}) if k == "stated" else d[k] for k in _DATA_FIELDS}, moments=moments)
 
     def moment_expr(self, moment: str, symbols: dict[str, sp.Symbol] | None = None) -> sp.Expr:
         """The polynomial ``moment`` (C_l, C_m or C_n) as an exact sympy expression.
@@ -107,9 +148,9 @@ def _number(text, path, line, what):
     try:
         value = float(text)
     except ValueError:
-        raise AircraftDataError(path, line, f"{what} {text!r} is not a number") from None
-    if value != value or value in (float("inf"), float("-inf")):
-        raise AircraftDataError(path, line, f"{what} {text!r} is not a finite number")
+        raise AircraftDataError(path, line, f"{what} is not a number", repr(text)) from None
+    if not math.isfinite(value):
+        raise AircraftDataError(path, line, f"{what} is not a finite number", repr(text))
     return value
 
 
@@ -121,83 +162,133 @@ def _monomial(text, path, line):
     for factor in text.split("*"):
         m = _FACTOR.match(factor)
         if not m:
-            raise AircraftDataError(path, line, f"cannot read factor {factor!r} of monomial {text!r}")
+            raise AircraftDataError(path, line, f"cannot read factor {factor!r} of monomial", repr(text))
         name, power = m.group(1), m.group(2) or "1"
         if name not in SYMBOLS:
             raise AircraftDataError(
-                path, line, f"unknown symbol {name!r} in monomial {text!r} (known: {', '.join(SYMBOLS)})")
+                path, line, f"unknown symbol {name!r} in monomial (known: {', '.join(SYMBOLS)})", repr(text))
         if not power.isdigit() or int(power) < 1:
-            raise AircraftDataError(path, line, f"power {power!r} of {name!r} in {text!r} is not a positive integer")
+            raise AircraftDataError(path, line, f"power {power!r} of {name!r} is not a positive integer", repr(text))
         powers[name] = powers.get(name, 0) + int(power)
     return powers
 
 
-def _split_scalar(body, path, line):
+def _read_lines(path: Path) -> list[str]:
+    """The file's lines without line ends ('\n' or '\r\n') and without a UTF-8 byte-order mark."""
+    try:
+        data = path.read_bytes()
+    except OSError as err:
+        raise AircraftDataError(path, 0, f"cannot read the file ({err.strerror})") from None
+    try:
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as err:
+        raise AircraftDataError(path, data[:err.start].count(b"\n") + 1, "not UTF-8 text",
+                                f"byte {data[err.start]:#04x}") from None
+    lines = [line.removesuffix("\r") for line in text.split("\n")]
+    if lines[-1] == "":
+        lines.pop()  # the file ends with a line break
+    return lines
+
+
+def _plausible(name, value, unit, path, line):
+    lo, hi = RANGES[name]
+    if not lo < value < hi:
+        raise AircraftDataError(path, line, f"{name} must lie in the plausible range {lo:g} < {name} < {hi:g} {unit}",
+                                f"{value:g}")
+
+
+def _scalar(section, body, path, line):
+    """``name = value unit`` in a scalar section -> (name, value); checks unit and plausible range."""
     name, _, rest = body.partition("=")
-    name, rest = name.strip(), rest.strip()
-    if not name or not rest:
-        raise AircraftDataError(path, line, f"expected 'name = value', got {body!r}")
-    return name, rest
+    name, words = name.strip(), rest.split()
+    if not name or not words:
+        raise AircraftDataError(path, line, "expected 'name = value unit'", repr(body))
+    fields = _FIELDS[section]
+    if name not in fields:
+        raise AircraftDataError(path, line, f"unknown field in [{section}] (known: {', '.join(fields)})", repr(name))
+    value, unit = _number(words[0], path, line, name), " ".join(words[1:])
+    if unit != fields[name]:
+        raise AircraftDataError(path, line, f"{name} has the wrong unit (expected {fields[name]!r})", repr(unit))
+    _plausible(name, value, unit, path, line)
+    return name, value
+
+
+def _term(section, body, path, line):
+    """A term line ``coefficient monomial id readings ["raw"]`` -> (Term, reading tags)."""
+    try:
+        fields = shlex.split(body, comments=False, posix=True)
+    except ValueError as err:
+        raise AircraftDataError(path, line, f"cannot split term line ({err})", repr(body)) from None
+    if len(fields) not in (4, 5):
+        raise AircraftDataError(path, line, "a term needs 'coefficient monomial id readings [\"raw\"]'", repr(body))
+    coef, mono, tid, tags = fields[:4]
+    value = _number(coef, path, line, "coefficient")
+    if abs(value) >= MAX_COEFFICIENT:
+        raise AircraftDataError(path, line, f"|coefficient| must be below {MAX_COEFFICIENT:g}", coef)
+    term = Term(value, _monomial(mono, path, line), mono, tid, fields[4] if len(fields) == 5 else "", line)
+    if term.lateral_degree() % 2 != MOMENT_PARITY[section]:
+        kind = "odd" if MOMENT_PARITY[section] else "even"
+        raise AircraftDataError(
+            path, line, f"symmetry violation: {section} must be {kind} in (beta, betadot, p, r), "
+                        f"but the term has lateral degree {term.lateral_degree()}", f"{coef} {mono}")
+    return term, tags
 
 
 def parse(path: str | os.PathLike, reading: str | None = None) -> Aircraft:
     """Read and validate an aircraft data file for one reading (default: the first declared).
 
-    Raises :class:`AircraftDataError` naming file, line and value for: a malformed line, an unknown
-    section, field or symbol, a non-numeric value or coefficient, a wrong unit, a missing field, a
-    term of the wrong parity (C_l, C_n must be odd and C_m even in beta, betadot, p, r), an undeclared
-    or unknown reading, a non-positive inertia or Ixx*Izz <= Ixz^2.
+    Raises :class:`AircraftDataError` naming file, line and value for: an empty or cut file (no
+    closing ``[end]`` line), a malformed line, an unknown section, field or symbol, a non-numeric,
+    non-finite or implausible value or coefficient (:data:`RANGES`, :data:`MAX_COEFFICIENT`), a wrong
+    unit, a missing field, a term of the wrong parity (C_l, C_n must be odd and C_m even in beta,
+    betadot, p, r), an undeclared or unknown reading, Ixx*Izz <= Ixz^2, a stated angle outside the
+    validity range or an incomplete stated initial attitude.
     """
     path = Path(path)
-    try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except OSError as err:
-        raise AircraftDataError(path, 0, f"cannot read the file ({err.strerror})") from None
+    lines = _read_lines(path)
     texts: dict[str, dict[str, str]] = {s: {} for s in _TEXT_SECTIONS}
-    scalars: dict[str, dict[str, float]] = {s: {} for s in SCALARS}
-    seen_at: dict[tuple[str, str], int] = {}
-    raw_terms: dict[str, list[tuple[int, list[str]]]] = {m: [] for m in MOMENT_PARITY}
-    section = None
+    scalars: dict[str, dict[str, float]] = {s: {} for s in _FIELDS}
+    seen_at: dict[str, int] = {}  # "section.name" -> line
+    terms: dict[str, list[tuple[Term, str]]] = {m: [] for m in MOMENT_PARITY}
+    section = end = None
     for n, full in enumerate(lines, start=1):
         body = _strip_comment(full).strip()
         if not body:
             continue
-        if body.startswith("["):
+        if end:
+            raise AircraftDataError(path, n, f"text after the closing {END_MARKER} line (line {end})", repr(body))
+        if body == END_MARKER:
+            end = n
+        elif body.startswith("["):
             if not body.endswith("]"):
-                raise AircraftDataError(path, n, f"malformed section header {body!r}")
+                raise AircraftDataError(path, n, "malformed section header", repr(body))
             section = body[1:-1].strip()
-            if section not in texts and section not in scalars and section not in raw_terms:
-                known = ", ".join((*_TEXT_SECTIONS, *SCALARS, *MOMENT_PARITY))
-                raise AircraftDataError(path, n, f"unknown section [{section}] (known: {known})")
-            continue
-        if section is None:
-            raise AircraftDataError(path, n, f"line {body!r} is outside any [section]")
-        if section in raw_terms:
-            try:
-                fields = shlex.split(body, comments=False, posix=True)
-            except ValueError as err:
-                raise AircraftDataError(path, n, f"cannot split term line ({err}): {body!r}") from None
-            if len(fields) not in (4, 5):
-                raise AircraftDataError(
-                    path, n, f"a term needs 'coefficient monomial id readings [\"raw\"]', got {body!r}")
-            raw_terms[section].append((n, fields))
-            continue
-        name, value = _split_scalar(body, path, n)
-        if (section, name) in seen_at:
-            raise AircraftDataError(path, n, f"{name!r} given twice (first on line {seen_at[section, name]})")
-        seen_at[section, name] = n
-        if section in texts:
-            texts[section][name] = value
-            continue
-        if name not in SCALARS[section]:
-            raise AircraftDataError(
-                path, n, f"unknown field {name!r} in [{section}] (known: {', '.join(SCALARS[section])})")
-        number, _, unit = value.partition(" ")
-        unit = unit.strip()
-        scalars[section][name] = _number(number, path, n, name)
-        expected = SCALARS[section][name]
-        if unit != expected:
-            raise AircraftDataError(path, n, f"{name} has unit {unit!r}; expected {expected!r}")
+            if section not in texts and section not in scalars and section not in terms:
+                known = ", ".join((*_TEXT_SECTIONS, *_FIELDS, *MOMENT_PARITY))
+                raise AircraftDataError(path, n, f"unknown section (known: {known})", f"[{section}]")
+        elif section is None:
+            raise AircraftDataError(path, n, "line outside any [section]", repr(body))
+        elif section in terms:
+            terms[section].append(_term(section, body, path, n))
+        else:
+            if section in texts:
+                name, _, value = body.partition("=")
+                name, value = name.strip(), " ".join(value.split())
+                if not name or not value:
+                    raise AircraftDataError(path, n, "expected 'name = text'", repr(body))
+            else:
+                name, value = _scalar(section, body, path, n)
+            key = f"{section}.{name}"
+            if key in seen_at:
+                raise AircraftDataError(path, n, f"{name!r} given twice (first on line {seen_at[key]})", repr(body))
+            seen_at[key] = n
+            (texts if section in texts else scalars)[section][name] = value
+    if end is None:
+        if not any(_strip_comment(line).strip() for line in lines):
+            raise AircraftDataError(path, len(lines), "the file is empty" if not "".join(lines).strip()
+                                    else "the file has only comments, no data")
+        raise AircraftDataError(path, len(lines), f"the file ends without the closing {END_MARKER} line "
+                                                  "(cut or truncated?)", repr(lines[-1].strip()))
 
     for sec, names in SCALARS.items():
         for name in names:
@@ -210,51 +301,40 @@ def parse(path: str | os.PathLike, reading: str | None = None) -> Aircraft:
         raise AircraftDataError(path, 0, "no reading declared in section [readings]")
     reading = reading or next(iter(readings))
     if reading not in readings:
-        raise AircraftDataError(path, 0, f"unknown reading {reading!r} (declared: {', '.join(readings)})")
+        raise AircraftDataError(path, 0, f"unknown reading (declared: {', '.join(readings)})", repr(reading))
 
     moments: dict[str, list[Term]] = {}
-    for moment, rows in raw_terms.items():
+    for moment, rows in terms.items():
         if not rows:
             raise AircraftDataError(path, 0, f"missing section [{moment}] (or it has no terms)")
-        moments[moment] = []
-        for n, fields in rows:
-            coef, mono, tid, tags = fields[:4]
-            raw = fields[4] if len(fields) == 5 else ""
-            value = _number(coef, path, n, "coefficient")
-            powers = _monomial(mono, path, n)
+        for term, tags in rows:
             members = list(readings) if tags == "*" else tags.split(",")
             for tag in members:
                 if tag not in readings:
                     raise AircraftDataError(
-                        path, n, f"reading {tag!r} is not declared in [readings] ({', '.join(readings)})")
-            term = Term(value, powers, mono, tid, raw, n)
-            if term.lateral_degree() % 2 != MOMENT_PARITY[moment]:
-                kind = "odd" if MOMENT_PARITY[moment] else "even"
-                raise AircraftDataError(
-                    path, n, f"symmetry violation: {moment} must be {kind} in (beta, betadot, p, r), "
-                             f"but term {coef} {mono} has lateral degree {term.lateral_degree()}")
-            if reading in members:
-                moments[moment].append(term)
+                        path, term.line, f"reading not declared in [readings] ({', '.join(readings)})", repr(tag))
+        moments[moment] = [term for term, tags in rows if tags == "*" or reading in tags.split(",")]
 
     inertia = scalars["inertia"]
-    line_of = {name: seen_at["inertia", name] for name in inertia}
-    for name in ("Ixx", "Iyy", "Izz"):
-        if inertia[name] <= 0:
-            raise AircraftDataError(path, line_of[name], f"{name} = {inertia[name]:g} must be positive")
     if inertia["Ixx"] * inertia["Izz"] <= inertia["Ixz"] ** 2:
         raise AircraftDataError(
-            path, line_of["Ixz"], f"Ixx*Izz = {inertia['Ixx'] * inertia['Izz']:g} <= Ixz^2 = "
-                                  f"{inertia['Ixz'] ** 2:g}: the inertia tensor is not positive definite")
-    for sec in ("geometry", "flight"):
-        for name, value in scalars[sec].items():
-            if value <= 0:
-                raise AircraftDataError(path, seen_at[sec, name], f"{name} = {value:g} must be positive")
+            path, seen_at["inertia.Ixz"], f"Ixx*Izz = {inertia['Ixx'] * inertia['Izz']:g} <= Ixz^2: the inertia "
+                                          "tensor is not positive definite", f"Ixz = {inertia['Ixz']:g}")
     lo, hi = scalars["validity"]["alpha0_min"], scalars["validity"]["alpha0_max"]
-    if not 0 < lo < hi < 90:
-        raise AircraftDataError(path, seen_at["validity", "alpha0_max"],
-                                f"validity range [{lo:g}, {hi:g}] deg must satisfy 0 < min < max < 90")
-    return Aircraft(str(path), reading, texts["aircraft"]["name"], dict(readings), scalars["inertia"],
-                    scalars["geometry"], scalars["flight"], scalars["validity"], moments)
+    if not lo < hi:
+        raise AircraftDataError(path, seen_at["validity.alpha0_max"], "alpha0_max must exceed alpha0_min",
+                                f"[{lo:g}, {hi:g}] deg")
+    stated = scalars["stated"]
+    for name in _STATED_ANGLES:
+        if name in stated and not lo <= stated[name] <= hi:
+            raise AircraftDataError(path, seen_at[f"stated.{name}"],
+                                    f"{name} lies outside the validity range [{lo:g}, {hi:g}] deg", f"{stated[name]:g}")
+    given = [name for name in _INITIAL if name in stated]
+    if given and len(given) < len(_INITIAL):
+        raise AircraftDataError(path, seen_at[f"stated.{given[0]}"], "the stated initial attitude needs "
+                                f"{', '.join(_INITIAL)} together", f"missing {', '.join(sorted(set(_INITIAL) - set(given)))}")
+    return Aircraft(str(path), reading, texts["aircraft"]["name"], dict(readings), inertia, scalars["geometry"],
+                    scalars["flight"], scalars["validity"], dict(stated), moments)
 
 
 def _strip_comment(line: str) -> str:
