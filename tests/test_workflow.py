@@ -40,7 +40,7 @@ def _line(text, needle):
     ("kinematics: exact", "kinematics: exakt", "kinematics:", "'exakt' is not one of"),
     ("  points: 201", "  points: 1", "points:", "1 is less than the minimum of 2"),
     ("cases_deg: [29.1, 29.4, 31.0]", "cases_deg: [29.1, 95.0]", "cases_deg:", "95.0 is greater than or equal"),
-    ("reading: R1", "reading: R1\ncolour: blue", "colour:", "'colour' was unexpected"),
+    ("reading: R1", "reading: R1\ncolour: blue", "colour:", "unknown config key 'colour'"),
     ("cases_deg: [29.1, 29.4, 31.0]", "cases_deg: [29.1, 29.15]", "cases_deg:", "29.15 has more than one decimal"),
 ])
 def test_bad_config_value_names_file_line_and_key(tmp_path, old, new, needle, message):
@@ -61,7 +61,7 @@ def test_snakemake_stops_on_a_bad_config_with_the_message(tmp_path):
     assert "config key 'kinematics'" in out.stderr + out.stdout
 
 
-def test_failed_parse_leaves_no_output_and_names_the_line(tmp_path):
+def test_a_bad_data_file_stops_the_run_at_start_and_names_the_line(tmp_path):
     good = (ROOT / "data" / "generic_fighter.txt").read_text(encoding="utf-8")
     bad = tmp_path / "bad_fighter.txt"
     bad.write_text(good.replace("0.4            beta^3", "0.4            beta^2"), encoding="utf-8")
@@ -71,8 +71,5 @@ def test_failed_parse_leaves_no_output_and_names_the_line(tmp_path):
     cmd = [sys.executable, "-m", "snakemake", "-c1", "results/aircraft/R1.json", "--config", f"aircraft={bad}"]
     out = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True)
     assert out.returncode != 0
-    message = (tmp_path / "results" / "logs" / "parse_appendix" / "R1.log").read_text()
-    assert f"{bad}:{line}: symmetry violation" in message
     assert f"{bad}:{line}: symmetry violation" in out.stderr
-    assert not (tmp_path / "results" / "aircraft" / "R1.json").exists()
-    assert not list((tmp_path / "results" / "aircraft").glob(".*.tmp"))
+    assert not (tmp_path / "results").exists()  # checked before any job ran

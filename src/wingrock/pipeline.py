@@ -1,8 +1,9 @@
-"""Glue between Snakemake and the package: configuration checks, logging, JSON output.
+"""Glue between Snakemake and the package: logging, JSON and CSV output, running a step.
 
 Every workflow script is a thin ``main(snakemake)`` run through :func:`run_step`, which sends the
-log to the rule's ``log:`` file and turns a known input error into one clear line (file, line,
-value) instead of a traceback.
+log to the rule's ``log:`` file and turns any exception into one line (rule, inputs, error; a bad
+input names its file, line and value) while the log file keeps the traceback. The configuration
+checks live in :mod:`wingrock.config` and :mod:`wingrock.checks`.
 """
 
 from __future__ import annotations
@@ -16,79 +17,27 @@ import sys
 import tempfile
 from pathlib import Path
 
-import jsonschema
 import numpy as np
-import yaml
 
-from .aircraft import AircraftDataError
+from .checks import check_inputs
+from .config import ConfigError, Sources
+from .errors import InputError, one_line
+
+__all__ = ["ConfigError", "config_location", "check_config", "write_json", "read_table", "write_table", "read_json",
+           "source_files", "angle_key", "step_error", "run_step", "log"]
 
 log = logging.getLogger("wingrock")
 
 
-class ConfigError(ValueError):
-    """A configuration value the schema rejects; the message names file, line and value."""
-
-
-def _line_of(config_path: Path, keys) -> int | None:
-    """1-based line of the YAML node at ``keys`` in ``config_path`` (None when absent)."""
-    try:
-        node = yaml.compose(config_path.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError):
-        return None
-    line = None
-    for key in keys:
-        if isinstance(node, yaml.MappingNode):
-            match = [v for k, v in node.value if k.value == str(key)]
-            if not match:
-                return line
-            node = match[0]
-        elif isinstance(node, yaml.SequenceNode) and isinstance(key, int) and key < len(node.value):
-            node = node.value[key]
-        else:
-            return line
-        line = node.start_mark.line + 1
-    return line
-
-
 def config_location(config_path: str | os.PathLike, keys) -> str:
-    """``file:line`` of the key path in the configuration file, or a note that it came from --config."""
-    line = _line_of(Path(config_path), keys)
-    return f"{config_path}:{line}" if line else f"{config_path} (or --config)"
+    """``file:line`` of the key path in one configuration file (used by rule scripts)."""
+    return Sources((str(config_path),)).locate(keys)
 
 
 def check_config(config: dict, schema_path: str | os.PathLike, config_path: str | os.PathLike) -> None:
-    """Validate ``config`` against the JSON schema (YAML file); raise :class:`ConfigError`.
-
-    The message names the configuration file and line of the offending key (or says it came from
-    ``--config`` on the command line), the key path and the value.
-    """
-    schema = yaml.safe_load(Path(schema_path).read_text(encoding="utf-8"))
-    errors = sorted(jsonschema.Draft202012Validator(schema).iter_errors(config), key=lambda e: list(e.path))
-    if not errors:
-        _check_angles(config, config_path)
-        return
-    err = errors[0]
-    keys = list(err.absolute_path)
-    if err.validator == "additionalProperties":
-        extra = sorted(set(err.instance) - set(err.schema.get("properties", {})))
-        keys = keys + extra[:1]
-    where = config_location(config_path, keys)
-    key = ".".join(str(k) for k in keys) or "<top level>"
-    raise ConfigError(f"{where}: config key '{key}': {err.message}")
-
-
-def _check_angles(config: dict, config_path) -> None:
-    """Angles are keyed with one decimal (results/simulations/<reading>/31.0.json, summary "31.0"), so
-    an angle with more decimals would be simulated at its rounded value: refuse it."""
-    for keys in (["cases_deg"], ["continuation", "sweep_deg"]):
-        values = config
-        for k in keys:
-            values = values.get(k, {}) if isinstance(values, dict) else {}
-        for i, a in enumerate(values or []):
-            if abs(a - round(a, 1)) > 1e-9:
-                key = ".".join(keys)
-                raise ConfigError(f"{config_location(config_path, [*keys, i])}: config key '{key}': {a} has more "
-                                  "than one decimal; angles are keyed and simulated with one decimal")
+    """:func:`wingrock.checks.check_inputs` with ``config_path`` as the only source (the current
+    Snakefile's call; :func:`wingrock.checks.check_at_start` also names --configfile and --config)."""
+    check_inputs(config, Sources((str(config_path),)), schema_path)
 
 
 def write_json(data, path: str | os.PathLike) -> None:
@@ -175,8 +124,16 @@ def angle_key(alpha0_deg: float) -> str:
     return f"{alpha0_deg:.1f}"
 
 
+def step_error(snakemake, err: BaseException) -> str:
+    """One line for a failed step: the rule, its data inputs (not the library sources) and the error."""
+    inputs = [str(f) for f in snakemake.input if not os.path.abspath(f).startswith(str(PACKAGE_DIR))]
+    what = str(err) if isinstance(err, InputError) else f"{type(err).__name__}: {err}".rstrip(": ")
+    return one_line(f"rule {snakemake.rule} (inputs: {', '.join(inputs) or 'none'}): {what}")
+
+
 def run_step(main, snakemake) -> None:
-    """Run ``main(snakemake)`` with logging to the rule's log file and clean input errors."""
+    """Run ``main(snakemake)`` with logging to the rule's log file; any exception ends the step with
+    the one line of :func:`step_error` on stderr and in the log, and the traceback in the log only."""
     stderr = logging.StreamHandler(sys.stderr)
     stderr.setLevel(logging.INFO)
     handlers = [stderr]
@@ -189,10 +146,7 @@ def run_step(main, snakemake) -> None:
         logging.getLogger(noisy).setLevel(logging.WARNING)
     try:
         main(snakemake)
-    except (AircraftDataError, ConfigError) as err:
-        log.error("%s", err)
-        sys.exit(1)
-    except (ValueError, RuntimeError) as err:  # e.g. no onset in range, AUTO failure: a property of the data
-        log.error("%s: %s", type(err).__name__, err)
-        log.debug("traceback", exc_info=True)  # the log file keeps it; stderr shows the one line
+    except Exception as err:  # noqa: BLE001 - every failure becomes one line; the log keeps the traceback
+        log.error("%s", step_error(snakemake, err))
+        log.debug("traceback", exc_info=True)
         sys.exit(1)

@@ -1,0 +1,154 @@
+"""Every input checked before the workflow runs a single job.
+
+:func:`check_inputs` validates the configuration against the schema, checks that every configured
+path exists, parses the aircraft file for every configured reading, checks every configured angle
+against the aircraft's validity range and the simulation settings against each other. It raises
+:class:`~wingrock.errors.InputError` with one line naming where the value was given (data file and
+line, configuration file and line, or ``--config key=value``) and the value. The tables below are
+the place to extend: a new angle key, path key or ordered pair needs one line.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+from . import aircraft
+from .config import SCHEMA, Sources, coerce_numbers, load_schema, validate
+from .errors import InputError
+
+__all__ = ["ANGLE_KEYS", "ONE_DECIMAL_KEYS", "PATH_KEYS", "ORDERED_KEYS", "STATED_KEYS", "CHECKS",
+           "MAX_SAMPLES", "MIN_WINDOW_SAMPLES", "check_inputs", "check_at_start"]
+
+#: Angles of attack (deg, a number or a list of numbers) that must lie in the aircraft's validity range.
+#: A non-numeric value (``auto``: placed from the computed onset; ``stated``: the data file's [stated]
+#: value) is skipped here and left to the schema.
+ANGLE_KEYS = (("cases_deg",), ("continuation", "sweep_deg"), ("continuation", "orbit_min_deg"),
+              ("continuation", "orbit_max_deg"), ("alpha0_grid", "start_deg"), ("alpha0_grid", "stop_deg"))
+#: Angles that name result files and summary keys with one decimal, so may not carry more.
+ONE_DECIMAL_KEYS = (("cases_deg",), ("continuation", "sweep_deg"))
+#: Paths of input files that must exist.
+PATH_KEYS = (("aircraft",),)
+#: Pairs (lower, upper) whose values must satisfy lower < upper.
+ORDERED_KEYS = ((("alpha0_grid", "start_deg"), ("alpha0_grid", "stop_deg")),
+                (("continuation", "orbit_min_deg"), ("continuation", "orbit_max_deg")),
+                (("simulation", "window_s"), ("simulation", "t_end_s")))
+#: Keys whose value ``stated`` takes the data file's [stated] fields, which must then be present.
+STATED_KEYS = {("simulation", "initial_attitude"): ("initial_beta", "initial_phi", "initial_theta")}
+#: Most output samples (t_end_s / dt_s) a simulation may hold in memory (~1 GB of history).
+MAX_SAMPLES = 10_000_000
+#: Fewest stored samples (window_s / (store_every * dt_s)) the measurement window must hold.
+MIN_WINDOW_SAMPLES = 100
+
+
+def _get(config: Mapping, keys: Sequence):
+    for key in keys:
+        if not isinstance(config, Mapping) or key not in config:
+            return None
+        config = config[key]
+    return config
+
+
+def _numbers(config, keys):
+    """(key path, value) of each number at ``keys``: the value itself or the items of a list."""
+    value = _get(config, keys)
+    items = enumerate(value) if isinstance(value, list) else [(None, value)]
+    return [([*keys] if i is None else [*keys, i], v) for i, v in items
+            if isinstance(v, (int, float)) and not isinstance(v, bool)]
+
+
+def _blame(sources: Sources, *keys):
+    """Of keys checked together, the one given last (the likely edit)."""
+    return max(keys, key=sources.precedence)
+
+
+def _check_paths(config, sources):
+    for keys in PATH_KEYS:
+        path = _get(config, keys)
+        if isinstance(path, str) and not Path(path).is_file():
+            raise sources.error(keys, "no such file", path)
+
+
+def _parse_readings(config, sources) -> aircraft.Aircraft:
+    """Parse the aircraft file for every configured reading; return the first (``reading``)."""
+    path = config["aircraft"]
+    declared = aircraft.parse(path).readings
+    wanted = [(["reading"], config["reading"]), *((["readings", i], r) for i, r in enumerate(config["readings"]))]
+    for keys, reading in wanted:
+        if reading not in declared:
+            raise sources.error(keys, f"reading {reading!r} is not declared in {path} [readings]",
+                                f"declared: {', '.join(declared)}")
+    parsed = {r: aircraft.parse(path, r) for _, r in wanted}
+    return parsed[config["reading"]]
+
+
+def _check_angles(config, sources, ac):
+    lo, hi = ac.validity["alpha0_min"], ac.validity["alpha0_max"]
+    for keys in ANGLE_KEYS:
+        for where, a in _numbers(config, keys):
+            if not lo <= a <= hi:
+                raise sources.error(where, f"{a} deg lies outside the validity range [{lo:g}, {hi:g}] deg "
+                                           f"declared in {ac.source}")
+    for keys in ONE_DECIMAL_KEYS:
+        for where, a in _numbers(config, keys):
+            if abs(a - round(a, 1)) > 1e-9:
+                raise sources.error(where, f"{a} has more than one decimal; angles are keyed and simulated "
+                                           "with one decimal")
+
+
+def _check_order(config, sources, ac):
+    for lower, upper in ORDERED_KEYS:
+        a, b = _get(config, lower), _get(config, upper)
+        if isinstance(a, (int, float)) and isinstance(b, (int, float)) and not a < b:
+            keys = _blame(sources, lower, upper)
+            raise sources.error(keys, f"{lower[-1]} must be less than {upper[-1]}", f"{a} >= {b}")
+
+
+def _check_simulation(config, sources, ac):
+    sim = config["simulation"]
+    samples = sim["t_end_s"] / sim["dt_s"]
+    if samples > MAX_SAMPLES:
+        keys = _blame(sources, ["simulation", "t_end_s"], ["simulation", "dt_s"])
+        raise sources.error(keys, f"t_end_s / dt_s must be at most {MAX_SAMPLES:g} output samples",
+                            f"{sim['t_end_s']} / {sim['dt_s']} = {samples:.4g}")
+    stored = sim["window_s"] / (sim["store_every"] * sim["dt_s"])
+    if stored < MIN_WINDOW_SAMPLES:
+        keys = _blame(sources, *(["simulation", k] for k in ("window_s", "store_every", "dt_s")))
+        raise sources.error(keys, f"window_s / (store_every * dt_s) must be at least {MIN_WINDOW_SAMPLES} "
+                                  "stored samples", f"{sim['window_s']} / ({sim['store_every']} * "
+                                                    f"{sim['dt_s']}) = {math.floor(stored)}")
+
+
+def _check_stated(config, sources, ac):
+    for keys, fields in STATED_KEYS.items():
+        missing = [f for f in fields if f not in ac.stated]
+        if _get(config, keys) == "stated" and missing:
+            raise sources.error(keys, f"'stated' needs {', '.join(missing)} in the [stated] section of "
+                                      f"{ac.source}", "stated")
+
+
+#: The checks that need the parsed aircraft, in order; add a function (config, sources, aircraft) here.
+CHECKS = (_check_angles, _check_order, _check_simulation, _check_stated)
+
+
+def check_inputs(config: Mapping, sources: Sources, schema_path=SCHEMA) -> None:
+    """Check every input of the workflow; raise :class:`InputError` (one line) on the first bad one."""
+    validate(config, load_schema(schema_path), sources)
+    _check_paths(config, sources)
+    ac = _parse_readings(config, sources)
+    for check in CHECKS:
+        check(config, sources, ac)
+
+
+def check_at_start(workflow, schema_path=SCHEMA) -> None:
+    """For the Snakefile: coerce numeric strings from the command line in ``workflow.config`` (in place),
+    then :func:`check_inputs`; a bad input prints its one line to stderr and exits 1, before any job."""
+    config = workflow.config
+    try:
+        config.update(coerce_numbers(config, load_schema(schema_path)))
+        check_inputs(config, Sources.from_workflow(workflow), schema_path)
+    except InputError as err:
+        print(err, file=sys.stderr)
+        sys.exit(1)
