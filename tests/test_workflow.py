@@ -7,7 +7,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-from wingrock.pipeline import ConfigError, check_config
+from wingrock.checks import check_inputs
+from wingrock.config import ConfigError, Sources
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "config" / "config.yaml"
@@ -23,7 +24,7 @@ def test_dag_builds():
 
 
 def test_shipped_config_is_valid():
-    check_config(yaml.safe_load(CONFIG.read_text()), SCHEMA, CONFIG)
+    check_inputs(yaml.safe_load(CONFIG.read_text()), Sources((str(CONFIG),)), SCHEMA)
 
 
 def _write(tmp_path, text):
@@ -39,15 +40,17 @@ def _line(text, needle):
 @pytest.mark.parametrize("old, new, needle, message", [
     ("kinematics: exact", "kinematics: exakt", "kinematics:", "'exakt' is not one of"),
     ("  points: 201", "  points: 1", "points:", "1 is less than the minimum of 2"),
-    ("cases_deg: [29.1, 29.4, 31.0]", "cases_deg: [29.1, 95.0]", "cases_deg:", "95.0 is greater than or equal"),
-    ("reading: R1", "reading: R1\ncolour: blue", "colour:", "'colour' was unexpected"),
-    ("cases_deg: [29.1, 29.4, 31.0]", "cases_deg: [29.1, 29.15]", "cases_deg:", "29.15 has more than one decimal"),
+    ("cases_deg: []", "cases_deg: [29.1, 95.0]", "cases_deg:", "95.0 is greater than or equal"),
+    ("reading: R1", "reading: R1\ncolour: blue", "colour:", "unknown config key 'colour'"),
+    ("cases_deg: []", "cases_deg: [29.1, 29.15]", "cases_deg:", "29.15 has more than one decimal"),
+    ("  limit_cycle_deg: stated", "  limit_cycle_deg: later", "limit_cycle_deg:", "config key 'figure_angles.limit_cycle_deg'"),
+    ("  sweep_deg: auto", "  sweep_deg: [30.0, 45.0]", "sweep_deg:", "45.0 deg lies outside the validity range"),
 ])
 def test_bad_config_value_names_file_line_and_key(tmp_path, old, new, needle, message):
     text = CONFIG.read_text().replace(old, new)
     path = _write(tmp_path, text)
     with pytest.raises(ConfigError) as err:
-        check_config(yaml.safe_load(text), SCHEMA, path)
+        check_inputs(yaml.safe_load(text), Sources((str(path),)), SCHEMA)
     assert str(err.value).startswith(f"{path}:{_line(text, needle)}:"), str(err.value)
     assert message in str(err.value)
 
@@ -61,18 +64,15 @@ def test_snakemake_stops_on_a_bad_config_with_the_message(tmp_path):
     assert "config key 'kinematics'" in out.stderr + out.stdout
 
 
-def test_failed_parse_leaves_no_output_and_names_the_line(tmp_path):
+def test_a_bad_data_file_stops_the_run_at_start_and_names_the_line(tmp_path):
     good = (ROOT / "data" / "generic_fighter.txt").read_text(encoding="utf-8")
     bad = tmp_path / "bad_fighter.txt"
     bad.write_text(good.replace("0.4            beta^3", "0.4            beta^2"), encoding="utf-8")
     line = next(i for i, t in enumerate(bad.read_text().splitlines(), 1) if "beta^2    " in t and "0.4" in t)
     for name in ("workflow", "config", "Snakefile"):
         (tmp_path / name).symlink_to(ROOT / name)
-    cmd = [sys.executable, "-m", "snakemake", "-c1", "results/aircraft/R1.json", "--config", f"aircraft={bad}"]
+    cmd = [sys.executable, "-m", "snakemake", "-c1", "results/bad_fighter/aircraft/R1.json", "--config", f"aircraft={bad}"]
     out = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True)
     assert out.returncode != 0
-    message = (tmp_path / "results" / "logs" / "parse_appendix" / "R1.log").read_text()
-    assert f"{bad}:{line}: symmetry violation" in message
     assert f"{bad}:{line}: symmetry violation" in out.stderr
-    assert not (tmp_path / "results" / "aircraft" / "R1.json").exists()
-    assert not list((tmp_path / "results" / "aircraft").glob(".*.tmp"))
+    assert not (tmp_path / "results").exists()  # checked before any job ran

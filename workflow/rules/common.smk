@@ -1,15 +1,14 @@
 # Configuration checks, result paths, the angles of each reading and the table of figure notebooks.
 from pathlib import Path
 
-from snakemake.utils import validate
-
+from wingrock.checks import check_at_start
 from wingrock.files import read_json
-from wingrock.pipeline import angle_key, check_config, source_files
+from wingrock.pipeline import angle_key, source_files
 
-CONFIGFILE = workflow.configfiles[-1]
-# check_config names the file and line of a rejected key; validate() then applies the same schema.
-check_config(config, "config/schema.yaml", CONFIGFILE)
-validate(config, "../../config/schema.yaml")
+# Before any job: the whole configuration (schema, paths, angles against the validity range), the aircraft file
+# for every reading; a bad input stops here with one line naming file and line (or --config) and value, and
+# nothing under results/ is touched.
+check_at_start(workflow)
 
 wildcard_constraints:
     reading="[A-Za-z0-9_]+",
