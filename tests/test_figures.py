@@ -21,13 +21,11 @@ import matplotlib.pyplot as plt
 import nbformat
 import numpy as np
 import pytest
-from conftest import run_snakemake
+from conftest import BUILD_TARGETS, DEFAULT, FIGURES, run_snakemake
 from matplotlib.testing.compare import compare_images
 
 from wingrock.figures import apply_style, save_figure
 from wingrock.notebooks import NOTEBOOK_DIR, figure_outputs
-
-FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig_bifurcation")
 
 # Same pinned environment gives RMS 0 (byte-identical PNG); the tolerance only
 # absorbs anti-aliasing/FreeType rounding on another machine. A changed curve,
@@ -40,22 +38,6 @@ CSV_ATOL = 1e-10
 
 UPDATE_BASELINES = os.environ.get("WINGROCK_UPDATE_BASELINES") == "1"
 BASELINE_DIR = Path(__file__).parent / "baseline"
-
-
-def _targets(names):
-    return [path for name in names for path in figure_outputs(name).values()]
-
-
-# everything a reader compares: figures, their data, executed notebooks, the summary and the report
-BUILD_TARGETS = [*_targets(FIGURES), "results/summary.json", "results/report/replication.md"]
-
-
-@pytest.fixture(scope="session")
-def pipeline(fresh_dir):
-    """The working directory of one full build of every figure, the summary and the report."""
-    workdir = fresh_dir("pipeline")
-    run_snakemake(workdir, BUILD_TARGETS)
-    return workdir
 
 
 def png_mismatch(baseline, actual):
@@ -88,7 +70,7 @@ def csv_mismatch(baseline, actual):
 
 @pytest.mark.parametrize("name", FIGURES)
 def test_figure_matches_baseline(name, pipeline):
-    out = {ext: pipeline / figure_outputs(name)[ext] for ext in ("png", "pdf", "csv")}
+    out = {ext: pipeline / figure_outputs(name, DEFAULT)[ext] for ext in ("png", "pdf", "csv")}
     baseline = {ext: BASELINE_DIR / f"{name}.{ext}" for ext in ("png", "csv")}
     if UPDATE_BASELINES:
         for ext, path in baseline.items():
@@ -170,13 +152,13 @@ def test_two_clean_builds_are_byte_identical(pipeline, fresh_dir):
     notebooks and report; the executed notebooks carry no run times."""
     again = fresh_dir("pipeline_again")
     run_snakemake(again, BUILD_TARGETS)
-    built = sorted(p.relative_to(again) for p in (again / "results").rglob("*")
+    built = sorted(p.relative_to(again) for p in (again / DEFAULT).rglob("*")
                    if p.is_file() and p.suffix in (".png", ".pdf", ".csv", ".json", ".ipynb", ".md")
                    and "benchmarks" not in p.parts and "logs" not in p.parts)
     assert len(built) > 40
     for path in built:
         assert (pipeline / path).read_bytes() == (again / path).read_bytes(), path
-    executed = (again / figure_outputs(FIGURES[0])["notebook"]).read_text()
+    executed = (again / figure_outputs(FIGURES[0], DEFAULT)["notebook"]).read_text()
     for stamp in ('"start_time"', '"end_time"', '"duration"', '"execution"'):
         assert stamp not in executed
 

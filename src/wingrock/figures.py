@@ -158,6 +158,15 @@ def fig4(parameters, onset_deg, stated_onset_deg=None):
 _STATES = (("beta", r"$\beta$ (rad)"), ("phi", r"$\phi$ (rad)"), ("theta", r"$\theta$ (rad)"))
 
 
+def _keep_in_view(ax, simulated, analytic):
+    """Where the analytic solution blows up (p1 > 0, mu > 0: Eq. 56 has a finite-time singularity), keep
+    the axes on the simulated motion instead of the singularity."""
+    sim = np.nanmax(np.abs(simulated)) if np.isfinite(simulated).any() else 0.0
+    ana = np.nanmax(np.abs(analytic)) if np.isfinite(analytic).any() else 0.0
+    if sim > 0 and ana > 3 * sim:
+        ax.set_ylim(-1.5 * sim, 1.5 * sim)
+
+
 def _window_rows(history, t_max, step):
     """Rows of a stored time history with t <= t_max, every ``step`` s (the data behind a figure)."""
     t = history["t"]
@@ -186,6 +195,7 @@ def fig5(histories, t_max=300.0, step=0.1):
             ax.plot(h["t"], centre + amp, color="C3", lw=1.0, ls="--", label="analytic")
             if state != "theta":
                 ax.plot(h["t"], centre - amp, color="C3", lw=1.0, ls="--")
+            _keep_in_view(ax, h[f"{state}_full"], centre + amp)
             table[f"{state}_full_{angle}"] = h[f"{state}_full"]
             table[f"{state}_analytic_upper_{angle}"] = centre + amp
             ax.set_ylabel(label)
@@ -205,6 +215,7 @@ def fig6(history, angle, t_max=40.0, step=0.01):
         ax.plot(h["t"], h[f"{state}_full"], color="k", lw=0.8, label="numerical (full model)")
         ax.plot(h["t"], h[f"{state}_cubic"], color="C0", lw=0.6, ls=":", label="numerical (Eq. 8)")
         ax.plot(h["t"], h[f"{state}_analytic"], color="C3", lw=0.8, ls="--", label="analytic")
+        _keep_in_view(ax, h[f"{state}_full"], h[f"{state}_analytic"])
         ax.set_ylabel(label)
         for tag in ("full", "cubic", "analytic"):
             table[f"{state}_{tag}"] = h[f"{state}_{tag}"]
@@ -224,6 +235,7 @@ def fig7(history, angle, t_max=20.0, step=0.01):
     top.plot(h["t"], h["phi_full"], color="0.6", lw=0.7, label=r"$\phi$, numerical (full model)")
     top.plot(h["t"], h["C_analytic"], color="C3", lw=1.5, label=r"$C(t)$, Eq. 32 (cn)")
     top.set_ylabel("rad")
+    _keep_in_view(top, h["phi_full"], h["C_analytic"])
     top.legend(loc="upper right", fontsize=8)
     bottom.plot(h["t"], h["C_full"], color="k", lw=0.8, label=r"$\phi$ averaged over a Dutch-roll period, numerical")
     bottom.plot(h["t"], h["C_analytic"], color="C3", lw=1.5, label="Eq. 32 (cn)")

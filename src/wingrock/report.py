@@ -147,10 +147,14 @@ def markdown(summaries: dict[str, dict], source: str, name: str) -> str:
         for a in s["angles"]["cases_deg"]:
             c = s["cases"][angle_key(a)]  # every placed case is simulated
             e = c.get("errors", {})
-            cycle = c["numerical"]["limit_cycle"]
+            num, ana = c["numerical"], c["analytic_time_history"]
+            cycle = num["limit_cycle"]
             amp_err = e.get("beta_amp") if cycle else e.get("envelope_growth_rate")
-            rows.append((r, angle_key(a), _fmt(c["numerical"].get("beta_amp")), _fmt(c["analytic_time_history"].get("beta_amp")),
-                         _fmt(_pct(amp_err), "+.1f") + ("" if cycle else " (decay rate)"),
+            sim = _fmt(num.get("beta_amp")) if num["status"] == "ok" else f"{num['status']} at t = {num['t_stop']:.1f} s"
+            theory = (_fmt(ana.get("beta_amp")) if ana["envelope"] not in ("diverges", "none") else
+                      f"diverges at t = {ana['t_diverge']:.1f} s" if ana["envelope"] == "diverges" else "none")
+            rows.append((r, angle_key(a), sim, theory,
+                         _fmt(_pct(amp_err), "+.1f") + ("" if cycle or amp_err is None else " (decay rate)"),
                          _fmt(_pct(e.get("lateral_freq")), "+.3f"), _fmt(e.get("theta_mean_abs"), "+.4f"),
                          _fmt(_pct(e.get("rise_time")), "+.1f"),
                          c["numerical_cubic"]["status"] + ("" if c["numerical_cubic"]["limit_cycle"] else ", no cycle")))
@@ -172,9 +176,9 @@ def markdown(summaries: dict[str, dict], source: str, name: str) -> str:
     for r, s in summaries.items():
         cont = s["continuation"]
         within = cont["analytic_within_tolerance_deg"]
-        rows.append((r, _fmt(cont["hopf_deg"], ".4f"), cont["branch"],
+        rows.append((r, _fmt(cont["hopf_deg"], ".4f"), cont["branch"], _fmt(cont.get("fold_deg"), ".3f"),
                      "none" if within is None else f"{within[0]:.2f} - {within[1]:.2f}"))
-    out += _table(("reading", "Hopf (deg)", "continued orbits",
+    out += _table(("reading", "Hopf (deg)", "continued orbits", "fold (deg)",
                    f"analytic amplitude within {100 * summaries[readings[0]]['continuation']['tolerance']:.0f}% (deg)"),
                   rows) + [""]
     rows = [(r, k, _fmt(v["continuation_beta_amp"]), _fmt(v["simulation_beta_amp"]), v["simulation_status"],

@@ -1,7 +1,8 @@
 """Rule compare_branch: analytic amplitude against the continued branch and long simulations.
 
 The analytic amplitude is Eq. 49, sqrt(-mu/(2 p1)), wherever it is real: the stable cycle above a
-supercritical onset, the unstable one below a subcritical onset; the branch is compared on the side it lies.
+supercritical onset, the unstable one below a subcritical onset. The branch is compared from the Hopf point
+to its first fold (where it turns back in alpha0), the part where the amplitude is a function of alpha0.
 """
 import math
 
@@ -30,15 +31,18 @@ def main(sm):
     if read_json(sm.input.continuation)["continuation"]["orbits"] == 0:
         write_table(sm.output.csv, {c: [] for c in ("alpha0_deg", "beta_amp_continuation", "beta_amp_analytic",
                                                     "relative_error", "stable")})
-        write_json({"continuation": {"analytic_within_tolerance_deg": None, "tolerance": tolerance, "sweep": {}}},
-                   sm.output.summary)
+        write_json({"continuation": {"analytic_within_tolerance_deg": None, "tolerance": tolerance, "fold_deg": None,
+                                     "sweep": {}}}, sm.output.summary)
         return
-    branch = read_table(sm.input.branch)
-    order = np.argsort(branch["alpha0_deg"])  # a subcritical branch is continued towards smaller alpha0
-    branch = {k: v[order] for k, v in branch.items()}
-    if not np.all(np.diff(branch["alpha0_deg"]) > 0):
-        raise ValueError(f"{sm.input.branch}: the branch folds back in alpha0; the comparison needs a "
-                         "single-valued amplitude")
+    branch = read_table(sm.input.branch)  # in AUTO's order, from the Hopf point outwards
+    steps = np.sign(np.diff(branch["alpha0_deg"]))
+    turns = np.flatnonzero(steps != steps[0])
+    fold = None if not turns.size else float(branch["alpha0_deg"][turns[0]])
+    if fold is not None:  # compare the single-valued part between the Hopf point and the first fold
+        log.info("the branch folds back at %.3f deg; compared up to the fold", fold)
+        branch = {k: v[: turns[0] + 1] for k, v in branch.items()}
+    if steps[0] < 0:  # a subcritical branch runs towards smaller alpha0
+        branch = {k: v[::-1] for k, v in branch.items()}
     P = predict.Predictor(aircraft.load(sm.input.aircraft), eom.from_dict(read_json(sm.input.coefficients)),
                           mts.AmplitudeEquations.from_dict(read_json(sm.input.amplitude_equations)))
 
@@ -65,7 +69,7 @@ def main(sm):
                        "analytic_beta_amp": None if math.isnan(analytic_amp) else analytic_amp,
                        "simulation_status": sim["status"]}
     log.info("analytic amplitude within %.0f%% of the continued branch over %s deg", 100 * tolerance, limit)
-    write_json({"continuation": {"analytic_within_tolerance_deg": limit, "tolerance": tolerance,
+    write_json({"continuation": {"analytic_within_tolerance_deg": limit, "tolerance": tolerance, "fold_deg": fold,
                                  "sweep": points}}, sm.output.summary)
 
 

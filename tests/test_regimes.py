@@ -1,0 +1,154 @@
+"""Any aircraft, any regime: the three test aircraft of tests/data/ built end to end through Snakemake.
+
+Each is the paper's aircraft with one term changed (see the file headers): supercritical with its onset moved
+to 32.6 deg, subcritical (p1 > 0), and stable throughout (no onset). They run with a small configuration
+(one reading, 100 s simulations, a coarse alpha0 grid, no sweep) in the working directory of the session's
+default build, which must come out of it untouched. Each build takes 40-60 s on two cores: the cost of
+checking a regime end to end (numba compiles per job, the AUTO run, seven notebook kernels).
+"""
+
+import json
+import math
+import re
+
+import numpy as np
+import pytest
+from conftest import DEFAULT, FIGURES, REPO_ROOT, run_snakemake, snapshot
+
+from wingrock import aircraft, regime
+
+#: The small configuration of the test builds (merged over config/config.yaml).
+SMALL = {"readings": ["R1"], "reading": "R1", "alpha0_grid": {"points": 41},
+         "simulation": {"t_end_s": 100.0, "window_s": 20.0},
+         "continuation": {"sweep_deg": []}}
+#: test aircraft -> its regime (each file's header says which term was changed to get it).
+AIRCRAFT = {"supercritical_fighter": "supercritical", "subcritical_fighter": "subcritical",
+            "stable_fighter": "no_onset"}
+
+
+@pytest.fixture(scope="module")
+def builds(pipeline):
+    """Build every test aircraft after the default one; {name: (workdir, results folder)}."""
+    before = snapshot(pipeline / DEFAULT)
+    out = {}
+    for name in AIRCRAFT:
+        run_snakemake(pipeline, [], config_overrides={**SMALL, "aircraft": f"tests/data/{name}.txt"})
+        out[name] = pipeline / "results" / name
+    assert snapshot(pipeline / DEFAULT) == before, "a test aircraft's build changed the default aircraft's results"
+    return out
+
+
+def _summary(builds, name):
+    return json.loads((builds[name] / "summary.json").read_text())
+
+
+@pytest.mark.parametrize("name", AIRCRAFT)
+def test_regime_and_statement(builds, name):
+    s = _summary(builds, name)
+    assert s["regime"] == AIRCRAFT[name]
+    words = {"supercritical": "stable wing-rock limit cycle is born", "subcritical": "no stable wing rock",
+             "no_onset": "No wing-rock onset in the validity range [20, 40] deg"}[AIRCRAFT[name]]
+    assert len(s["statements"]) == 1 and words in s["statements"][0]
+    report = (builds[name] / "report" / "replication.md").read_text()
+    assert f"| R1 | {AIRCRAFT[name]} | {s['statements'][0]} |" in report
+
+
+@pytest.mark.parametrize("name", AIRCRAFT)
+def test_onset_lies_where_the_linear_scan_changes_sign(builds, name):
+    """The onset of the summary is bracketed by the grid points of the linear scan where Re(Dutch roll)
+    changes sign, the mu onset lies within 0.05 deg of it (mu is the O(eps) approximation of 2 Re), and AUTO
+    finds its Hopf point there; without an onset every onset key is null and Re(Dutch roll) < 0 throughout."""
+    s = _summary(builds, name)
+    scan = s["linear_scan"]
+    a, re_ = np.array(scan["alpha0_deg"]), np.array(scan["dutch_roll_real"], dtype=float)
+    onset = s["onset_deg"]["eigenvalue"]
+    if AIRCRAFT[name] == "no_onset":
+        assert s["onset_deg"] == {"eigenvalue": None, "mts_mu": None, "continuation": None}
+        assert np.all(re_ < 0) and s["continuation"]["orbits"] == 0
+        return
+    i = np.searchsorted(a, onset)
+    assert re_[i - 1] < 0 < re_[i], (onset, a[i - 1], a[i])
+    assert abs(s["onset_deg"]["mts_mu"] - onset) < 0.05
+    assert abs(s["onset_deg"]["continuation"] - onset) < 1e-4
+
+
+def test_supercritical_onset_moved_and_angles_follow(builds):
+    s = _summary(builds, "supercritical_fighter")
+    onset = s["onset_deg"]["eigenvalue"]
+    assert 32.0 < onset < 33.0
+    ang = s["angles"]
+    assert ang["source"] == {k: "auto" for k in ("stable_deg", "unstable_deg", "limit_cycle_deg")}
+    assert ang["stable_deg"] < onset < ang["unstable_deg"] < ang["limit_cycle_deg"]
+    assert abs(ang["limit_cycle_deg"] - (onset + 1.75)) <= 0.05 + 1e-9
+    c = s["cases"]
+    assert c[f"{ang['stable_deg']:.1f}"]["numerical"]["envelope"] == "decaying"
+    lco = c[f"{ang['limit_cycle_deg']:.1f}"]
+    assert lco["numerical"]["limit_cycle"] and lco["analytic"]["limit_cycle"]
+    assert lco["analytic"]["beta_amp"] == pytest.approx(lco["numerical"]["beta_amp"], rel=0.15)
+    assert s["continuation"]["branch"] == "stable"
+
+
+def test_subcritical_branch_is_unstable_and_below_the_onset(builds):
+    s = _summary(builds, "subcritical_fighter")
+    onset = s["onset_deg"]["eigenvalue"]
+    cont = s["continuation"]
+    assert cont["branch"] == "unstable" and cont["range_deg"][1] <= onset + 1e-6
+    assert s["cases"]["31.0"]["p1"] > 0
+    above = s["cases"][f"{s['angles']['limit_cycle_deg']:.1f}"]
+    assert above["analytic_time_history"]["envelope"] == "diverges"
+    assert above["numerical"]["status"] == "left_validity" and math.isfinite(above["numerical"]["t_stop"])
+    table = np.genfromtxt(builds["subcritical_fighter"] / "continuation" / "R1" / "comparison.csv", delimiter=",",
+                          names=True)
+    assert np.all(np.diff(table["alpha0_deg"]) > 0) and np.all(table["alpha0_deg"] <= onset + 1e-6)
+    assert cont["fold_deg"] is None or cont["fold_deg"] <= table["alpha0_deg"][0] + 1e-9
+
+
+@pytest.mark.parametrize("name", AIRCRAFT)
+def test_no_paper_value_and_every_figure(builds, name):
+    """A file without [stated] gets no 'paper' column, value or legend; every figure is drawn."""
+    root = builds[name]
+    report = (root / "report" / "replication.md").read_text()
+    assert not re.search(r"\bpaper\b", report, re.IGNORECASE)
+    assert "29.23" not in report and "stated" not in _summary(builds, name)
+    assert f"`tests/data/{name}.txt`" in report
+    for fig in FIGURES:
+        assert (root / "figures" / f"{fig}.png").stat().st_size > 0
+    assert not re.search(r"\bpaper\b", (root / "notebooks" / "fig4.ipynb").read_text())
+    assert (root / "figures" / "fig4.csv").read_text().splitlines()[0] == "alpha0_deg,mu,p1"
+
+
+def test_summary_keys(builds, pipeline):
+    """The keys every summary has, whatever the regime; `stated` only where the data file states results."""
+    keys = {"reading", "regime", "statements", "regime_details", "angles", "onset_deg", "linear", "linear_scan",
+            "cases", "checks", "continuation"}
+    for name in AIRCRAFT:
+        assert set(_summary(builds, name)) == keys
+    default = json.loads((pipeline / DEFAULT / "summary.json").read_text())
+    assert set(default) == keys | {"stated"}
+    assert default["stated"] == aircraft.parse(REPO_ROOT / "data" / "generic_fighter.txt").stated
+    assert set(default["angles"]) == {"stable_deg", "unstable_deg", "limit_cycle_deg", "source", "cases_deg",
+                                      "sweep_deg", "orbit_range_deg"}
+    assert set(default["onset_deg"]) == {"eigenvalue", "mts_mu", "continuation"}
+    case = default["cases"]["31.0"]
+    assert set(case) == {"p1", "analytic", "numerical", "numerical_cubic", "analytic_time_history", "errors",
+                         "third_mode"}
+
+
+def test_classify_several_onsets_and_no_dutch_roll():
+    """The two regimes no test aircraft has, on synthetic scans: mu crossing twice, and a gap in the Dutch roll."""
+    grid = np.linspace(20, 40, 21)
+    up_down = [{"alpha0_deg": 25.0, "direction": "up"}, {"alpha0_deg": 35.0, "direction": "down"}]
+    found = regime.classify(grid, np.where((grid > 25) & (grid < 35), 0.1, -0.1), up_down, up_down, -1.0, (20, 40))
+    assert found["regime"] == "several_onsets" and "25.000 deg (- to +); 35.000 deg (+ to -)" in found["statements"][0]
+    real = np.where(grid > 37, np.nan, -0.5)
+    found = regime.classify(grid, real, [], [], None, (20, 40))
+    assert found["regime"] == "no_dutch_roll" and found["no_dutch_roll_deg"] == [[38.0, 40.0]]
+    assert "38.0-40.0 deg" in found["statements"][0]
+
+
+def test_crossings_are_refined_roots():
+    """regime.crossings finds every sign change of a function with known roots, with its direction."""
+    found = regime.crossings(lambda x: math.sin(math.radians(x) * 20), 20.0, 40.0)
+    roots = [k * 180 / 20 for k in range(3, 5)]  # sin(20 x) = 0 at x = k pi / 20 rad: 27 and 36 deg
+    assert [c["direction"] for c in found] == ["down", "up"]
+    assert [c["alpha0_deg"] for c in found] == pytest.approx(roots, abs=1e-8)
