@@ -249,9 +249,10 @@ def fig7(history, angle, t_max=20.0, step=0.01):
     return fig, table
 
 
-def fig_bifurcation(branch, comparison, sweep, tolerance):
+def fig_bifurcation(branch, comparison, sweep, tolerance, alpha_range):
     """Beyond the paper: the continued wing-rock branch (AUTO), the analytic amplitude
-    sqrt(-mu/(2 p1)) and long simulations, with the analytic error against continuation."""
+    sqrt(-mu/(2 p1)) and long simulations, with the analytic error against continuation; without a
+    branch (no onset) the axes span ``alpha_range`` (deg) and say so."""
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 6.0), height_ratios=(2, 1))
     a, amp, stable = branch["alpha0_deg"], branch["beta_amp"], branch["stable"] > 0.5
     top.plot(a, np.where(stable, amp, np.nan), color="k", label="continuation (AUTO), stable")
@@ -260,6 +261,7 @@ def fig_bifurcation(branch, comparison, sweep, tolerance):
              label=r"analytic $\sqrt{-\mu/(2p_1)}$")
     if not len(a):
         top.text(0.5, 0.5, "no onset in the validity range: no branch", transform=top.transAxes, ha="center")
+        top.set_xlim(*alpha_range)
     angles = sorted(float(k) for k in sweep)
     sims = [sweep[f"{x:.1f}"]["simulation_beta_amp"] for x in angles]
     top.plot(angles, [np.nan if s is None else s for s in sims], "o", mfc="none", color="C0",

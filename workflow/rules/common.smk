@@ -52,5 +52,6 @@ FIGURE_NOTEBOOKS = {
               "caption": lambda w: [angle_key(angles(R)["limit_cycle_deg"])]} for name in ("fig6", "fig7")},
     "fig_bifurcation": {"inputs": {"branch_csv": f"{CONTINUATION}/branch.csv",
                                    "comparison_csv": f"{CONTINUATION}/comparison.csv",
-                                   "comparison_json": f"{CONTINUATION}/comparison.json"}},
+                                   "comparison_json": f"{CONTINUATION}/comparison.json",
+                                   "parameters_csv": f"{ANALYSIS}/parameters.csv"}},
 }
