@@ -1,0 +1,150 @@
+"""Tests of wingrock.normal_form against closed forms and an independent simulation."""
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.integrate import solve_ivp
+from scipy.special import ellipk
+
+from wingrock import bifurcation
+from wingrock import normal_form as nf
+
+x, v, y, w, u, ud = sp.symbols("x v y w u udot", real=True)
+
+
+def oscillator(acc, states=(x, v), **kw):
+    return nf.hopf_normal_form(nf.PolynomialField.from_accelerations(list(acc), list(states)), **kw)
+
+
+def test_quadratic_and_cubic_terms_of_the_oscillator_match_guckenheimer_holmes():
+    # u'' + w^2 u = F(u, u') with every quadratic and cubic monomial. Guckenheimer & Holmes (3.4.11)
+    # for x' = -w y + f, y' = w x + g with x = u, y = -u'/w (f = 0, g = -F/w): r' = a r^3.
+    om = 1.3
+    b = np.random.default_rng(1).normal(size=7)
+    F = b[0]*x**2 + b[1]*x*v + b[2]*v**2 + b[3]*x**3 + b[4]*x**2*v + b[5]*x*v**2 + b[6]*v**3
+    X, Y = sp.symbols("X Y")
+    g = -F.subs({x: X, v: -om * Y}, simultaneous=True) / om
+    d = lambda *a: float(sp.diff(g, *a).subs({X: 0, Y: 0}))  # noqa: E731
+    a = (d(X, X, Y) + d(Y, Y, Y)) / 16 - d(X, Y) * (d(X, X) + d(Y, Y)) / (16 * om)
+    r = oscillator([-om**2 * x + F], order=3)
+    assert r.p1 == pytest.approx(a, rel=1e-12)
+    assert r.mu == pytest.approx(0, abs=1e-14) and r.omega == pytest.approx(om, rel=1e-14)
+    A, B, C = bifurcation.derivative_tensors([v, -om**2 * x + F], [x, v])
+    assert r.l1 == pytest.approx(bifurcation.first_lyapunov_coefficient(A, B, C).l1, rel=1e-12)
+
+
+def test_quadratic_cubic_oscillator_frequency_is_nayfeh_effective_nonlinearity():
+    # u'' + w^2 u + a2 u^2 + a3 u^3 = 0: w_NL = w + (3 a3/8 - 5 a2^2/(12 w^2)) A^2 / w
+    # (Nayfeh, Introduction to Perturbation Techniques, Sec. 4.2; the amplitude of the first harmonic).
+    om, a2, a3 = 1.7, 0.8, -0.3
+    r = oscillator([-om**2 * x - a2 * x**2 - a3 * x**3], order=3)
+    assert r.p4 == pytest.approx((3 * a3 / 8 - 5 * a2**2 / (12 * om**2)) / om, rel=1e-12)
+    assert r.p1 == pytest.approx(0, abs=1e-14)        # conservative: no growth
+    # the pitch-like offset of the quadratic term: mean of u = -a2 A^2 / (2 w^2)
+    assert r.harmonics(0.01)[0, 0].real == pytest.approx(-a2 * 1e-4 / (2 * om**2), rel=1e-12)
+
+
+def test_duffing_frequency_converges_at_the_order_of_the_reduction():
+    # exact frequency of u'' + u + u^3 = 0 with peak amplitude a: pi sqrt(1 + a^2) / (2 K(m)),
+    # m = a^2 / (2 (1 + a^2)); the error of order N is O(a^(N+1)).
+    def error(order, A):
+        r = oscillator([-x - x**3], order=order)
+        a = r.half_peak_to_peak(A)[0]
+        return r.frequency(A) - np.pi * np.sqrt(1 + a**2) / (2 * ellipk(a**2 / (2 * (1 + a**2))))
+    for order, slope in ((3, 4), (5, 6)):
+        ratio = error(order, 0.1) / error(order, 0.05)
+        assert np.log2(ratio) == pytest.approx(slope, abs=0.15)
+
+
+def bautin_with_slow_mode(sigma, c1, c2, kappa, T):
+    """z' = lambda z + c1 z|z|^2 + c2 z|z|^4 + z w, w' = -kappa w + |z|^2, in coordinates x = T u.
+    On the cycle w = r^2/kappa, so r solves sigma + (Re c1 + 1/kappa) r^2 + Re c2 r^4 = 0 exactly."""
+    z, r2 = x + sp.I * y, x**2 + y**2
+    dz = sp.expand((sigma + sp.I) * z + c1 * z * r2 + c2 * z * r2**2 + z * w)
+    rhs = sp.Matrix([sp.re(dz), sp.im(dz), -kappa * w + r2])
+    us = sp.symbols("u1:4", real=True)
+    sub = dict(zip((x, y, w), sp.Matrix(T) * sp.Matrix(us)))
+    f = sp.Matrix(T).inv() * rhs.xreplace(sub)
+    return nf.PolynomialField.from_sympy([sp.expand(e) for e in f], us)
+
+
+T = [[1, 0.4, 0.2], [-0.3, 1.1, 0.1], [0.5, 0.2, 1]]
+
+
+def test_bautin_normal_form_with_a_forced_slow_mode_has_its_closed_form_cycle():
+    c1, c2, kappa = -0.9 + 0.2j, 0.05 - 0.1j, 2.0
+    Ti = np.linalg.inv(np.array(T, float))
+    field0 = bautin_with_slow_mode(0, c1, c2, kappa, T)
+    assert nf.hopf_normal_form(field0).p1 == pytest.approx((c1.real + 1 / kappa) / (Ti[0, :2] @ Ti[0, :2]), rel=1e-12)
+    errors = {3: [], 5: []}
+    for sigma in (0.01, 0.02, 0.04):
+        ur = np.roots([c2.real, c1.real + 1 / kappa, sigma])
+        rr = np.sqrt(min(q.real for q in ur if q.real > 0))
+        psi = np.linspace(0, 2 * np.pi, 20001)
+        u1 = Ti[0] @ np.vstack([rr * np.cos(psi), rr * np.sin(psi), np.full_like(psi, rr**2 / kappa)])
+        field = bautin_with_slow_mode(sigma, c1, c2, kappa, T)
+        for order in errors:
+            r = nf.hopf_normal_form(field, order=order)
+            A = r.steady_amplitude()
+            errors[order].append(r.half_peak_to_peak(A)[0] / ((u1.max() - u1.min()) / 2) - 1)
+            # the frequency is exact on the invariant circle
+            assert r.frequency(A) == pytest.approx(1 + c1.imag * rr**2 + c2.imag * rr**4, abs=4 * rr**6)
+    # relative amplitude error O(sigma) at third order and O(sigma^2) at fifth order
+    assert np.log2(errors[3][2] / errors[3][1]) == pytest.approx(1, abs=0.1)
+    assert np.log2(errors[5][2] / errors[5][1]) == pytest.approx(2, abs=0.1)
+    assert abs(errors[5][0]) < 1e-4 < abs(errors[3][0])
+
+
+def test_fifth_order_quintic_damping_has_the_averaged_coefficient():
+    # u'' + u = u' (a u^2 + b u^4) with a = 0: the first nonlinear term is quintic and p5 = b/16
+    # (<sin^4 cos^2> = 1/16); with a != 0, p1 = a/8.
+    assert oscillator([-x + 0.7 * v * x**4]).p5 == pytest.approx(0.7 / 16, rel=1e-12)
+    assert oscillator([-x - 0.4 * v * x**2]).p1 == pytest.approx(-0.4 / 8, rel=1e-12)
+
+
+def test_rayleigh_oscillator_amplitude_against_long_simulation():
+    # x'' + x = 2 sigma x' + 0.5 x^2 + 0.3 x x' - x'^3: quadratic terms in the oscillator's own
+    # equation, amplitude from a simulation started on the predicted cycle (about 2 s).
+    sigma = 0.02
+    acc = -x + 2 * sigma * v + 0.5 * x**2 + 0.3 * x * v - v**3
+    rhs = sp.lambdify([x, v], [v, acc])
+    r3, r5 = oscillator([acc], order=3), oscillator([acc], order=5)
+    A = r5.steady_amplitude()
+    t_end = 30 / sigma
+    sol = solve_ivp(lambda t, s: rhs(*s), (0, t_end), r5.orbit(A)[:, 0], method="DOP853",
+                    rtol=1e-11, atol=1e-13, dense_output=True)
+    xs = sol.sol(np.linspace(t_end - 20, t_end, 100001))[0]
+    amp = (xs.max() - xs.min()) / 2
+    e3 = r3.half_peak_to_peak(r3.steady_amplitude())[0] / amp - 1
+    e5 = r5.half_peak_to_peak(A)[0] / amp - 1
+    assert abs(e5) < 1e-3 and abs(e5) < abs(e3) / 5
+
+
+def test_damped_second_mode_near_two_to_one():
+    # u'' + u = eps u v, v'' + 2 zeta W v' + W^2 v = u^2 with W = 2.1: averaging with the exact damped
+    # response v = A^2/(2 W^2) + Re(A^2/(2 D) e^{2 i psi}), D = W^2 - 4 + 4 i zeta W, gives
+    # p1 = eps Im(1/D)/8 and p4 = -eps (1/(2 W^2) + Re(1/D)/4)/2.
+    eps, zeta, W = 0.5, 0.05, 2.1
+    r = oscillator([-x + eps * x * y, -W**2 * y - 2 * zeta * W * w + x**2], states=(x, y, v, w), order=3)
+    D = W**2 - 4 + 4j * zeta * W
+    assert r.p1 == pytest.approx(eps * (1 / D).imag / 8, rel=1e-10)
+    assert r.p4 == pytest.approx(-eps * (1 / (2 * W**2) + (1 / D).real / 4) / 2, rel=1e-10)
+
+
+@pytest.mark.parametrize("W", [1.02, 2.03, 2.97])
+def test_refuses_internal_resonance(W):
+    with pytest.raises(nf.ReductionError, match="internal resonance"):
+        oscillator([-x + x * y, -W**2 * y - 0.001 * w + x**2], states=(x, y, v, w))
+
+
+def test_refusals():
+    with pytest.raises(nf.ReductionError, match="Taylor-expand"):
+        oscillator([-sp.sin(x) + v**3])
+    with pytest.raises(nf.ReductionError, match="substitute numbers"):
+        oscillator([-x + sp.Symbol("mu") * v])
+    with pytest.raises(nf.ReductionError, match="no oscillatory"):
+        oscillator([x - v])
+    with pytest.raises(nf.ReductionError, match="not stable"):
+        oscillator([-x + x * y, -4.7 * y + 0.1 * w], states=(x, y, v, w))
+    with pytest.raises(nf.ReductionError, match="not an equilibrium"):
+        oscillator([1 - x])
