@@ -1,0 +1,124 @@
+"""Beyond the paper (issue 11): exact third-order and higher-order wing-rock theory for an aircraft.
+
+The full model (eom.full_model: Euler's equations, exact kinematics, states eom.Y) is Taylor-expanded
+at the trim to the order of the theory (series.taylor, exact in alpha0, once per aircraft) and
+reduced by :func:`wingrock.normal_form.hopf_normal_form` at each alpha0 on the Dutch-roll pair.
+Order 3 is the exact third order (at the Hopf point its p1 is the first Lyapunov coefficient's, and
+mu = 2 Re lambda_DR everywhere); order 5 adds p5, p6 and the A^4 parts of the harmonics. The
+amplitude A of the normal form is the beta amplitude to first order; the reported beta_amp and
+phi_amp are the half peak-to-peak of the reconstructed orbit, as the continuation measures them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import sympy as sp
+
+from . import eom, error_budget, normal_form, series
+from .aircraft import Aircraft
+from .linear import dutch_roll
+from .predict import Predictor
+
+__all__ = ["ORDERS", "TOLERANCES", "AircraftNormalForm", "longest_run", "theory_summary"]
+
+#: Orders of the theory summarised by :func:`theory_summary` (the paper's MTS is "paper").
+ORDERS = {"third_order": 3, "fifth_order": 5}
+#: Relative amplitude tolerances of the accuracy ranges: key -> tolerance.
+TOLERANCES = {"within_1pct_deg": 0.01, "within_5pct_deg": 0.05}
+_LATERAL_Y = [0, 1, 3, 5]   # beta, phi, p, r
+_NO_CYCLE = {"limit_cycle": False, "beta_amp": None, "phi_amp": None, "theta_mean": None, "lateral_freq": None}
+
+
+class AircraftNormalForm:
+    """Normal form of the full model of ``ac`` to ``order`` at any alpha0 (deg)."""
+
+    def __init__(self, ac: Aircraft, order: int = normal_form.ORDER):
+        self.order = order
+        terms = {}
+        for i, e in enumerate(eom.full_model(ac)):
+            for mon, c in sp.Poly(sp.expand(sp.Add(*series.taylor(e, eom.Y, order))), *eom.Y).terms():
+                terms.setdefault(mon, [0] * len(eom.Y))[i] = c
+        mons = sorted(terms)
+        self._exponents = np.array(mons, dtype=int)
+        self._coefficients = sp.lambdify(eom.a0, sp.Matrix([terms[m] for m in mons]), "numpy")
+
+    def field(self, alpha0_deg: float) -> normal_form.PolynomialField:
+        """The Taylor polynomial of the full model at alpha0."""
+        return normal_form.PolynomialField(self._exponents,
+                                           np.array(self._coefficients(math.radians(alpha0_deg)), dtype=float))
+
+    def normal_form(self, alpha0_deg: float) -> normal_form.NormalForm | None:
+        """Reduction on the Dutch-roll pair (A = beta amplitude), None where the engine refuses."""
+        field = self.field(alpha0_deg)
+        J = field.jacobian()
+        try:
+            omega_dr = dutch_roll(np.linalg.eigvals(J[np.ix_(_LATERAL_Y, _LATERAL_Y)])).imag
+            return normal_form.hopf_normal_form(field, order=self.order, index=eom.Y.index(eom.beta),
+                                                omega_guess=omega_dr)
+        except (normal_form.ReductionError, ValueError):
+            return None
+
+    def steady(self, alpha0_deg: float) -> dict:
+        """The keys of the pipeline's ``analytic`` case entry (limit_cycle, beta_amp, phi_amp,
+        theta_mean, lateral_freq in rad, rad, rad, rad/s), None values where no stable cycle."""
+        nf = self.normal_form(alpha0_deg)
+        A = None if nf is None else nf.steady_amplitude()
+        if A is None:
+            return dict(_NO_CYCLE)
+        amp = nf.half_peak_to_peak(A)
+        return {"limit_cycle": True, "beta_amp": float(amp[eom.Y.index(eom.beta)]),
+                "phi_amp": float(amp[eom.Y.index(eom.phi)]),
+                "theta_mean": float(nf.harmonics(A)[eom.Y.index(eom.theta), 0].real),
+                "lateral_freq": float(nf.frequency(A))}
+
+    def beta_amplitude(self, alpha0_deg) -> np.ndarray:
+        """Predicted beta amplitude over an array of alpha0 (nan where no stable cycle)."""
+        out = [self.steady(a)["beta_amp"] for a in np.atleast_1d(alpha0_deg)]
+        return np.array([np.nan if b is None else b for b in out])
+
+
+def longest_run(alpha_deg, ok) -> list[float] | None:
+    """[first, last] alpha0 of the longest run of consecutive points where ``ok`` holds, or None."""
+    best, start = None, None
+    for i, flag in enumerate([*ok, False]):
+        if flag and start is None:
+            start = i
+        elif not flag and start is not None:
+            if best is None or i - start > best[1] - best[0]:
+                best = (start, i)
+            start = None
+    return None if best is None else [float(alpha_deg[best[0]]), float(alpha_deg[best[1] - 1])]
+
+
+def theory_summary(ac: Aircraft, cubic: eom.CubicModel, branch_alpha_deg, branch_beta_amp,
+                   hopf_deg: float | None) -> dict:
+    """``theory`` of summary.json: p1 at the Hopf point (paper's MTS, exact third order, first
+    Lyapunov coefficient), the paper's error budget (percent of |p1_exact|, see
+    :mod:`wingrock.error_budget`) and, for the paper and each of :data:`ORDERS`, the alpha0 ranges
+    over the branch points where the beta amplitude is within each of :data:`TOLERANCES` of the
+    continued branch. None values where there is no Hopf point or no stable cycle."""
+    predictor = Predictor(ac, cubic)
+    a = np.asarray(branch_alpha_deg, dtype=float)
+    reference = np.asarray(branch_beta_amp, dtype=float)
+    amplitudes = {"paper": np.array([np.nan if not s.limit_cycle else s.beta_amp
+                                     for s in map(predictor.steady, a)])}
+    exact, budget, lyapunov = None, None, None
+    for key, order in ORDERS.items():
+        model = AircraftNormalForm(ac, order)
+        amplitudes[key] = model.beta_amplitude(a) if len(a) else np.array([])
+        if order == 3 and hopf_deg is not None:
+            nf = model.normal_form(hopf_deg)
+            exact = None if nf is None else nf.p1
+    if hopf_deg is not None:
+        lyapunov = predictor.p1_lyapunov(hopf_deg)
+        budget = error_budget.error_budget(error_budget.ingredients(cubic, hopf_deg))["pieces_percent"]
+    out = {"p1_hopf": {"paper_mts": None if hopf_deg is None else predictor.parameters(hopf_deg)["p1"],
+                       "exact": exact, "lyapunov": lyapunov},
+           "error_budget": budget}
+    with np.errstate(invalid="ignore"):
+        for key, amp in amplitudes.items():
+            error = np.abs(amp / reference - 1)
+            out[key] = {name: longest_run(a, error <= tol) for name, tol in TOLERANCES.items()}
+    return out
