@@ -44,3 +44,7 @@ continuation:
   timeout_s: 600
   tolerance: 0.05
   sweep_deg: auto
+# Beyond the paper: the exact third order and the fifth order of the amplitude equation (wingrock.theory) are
+# compared with the continued branch at this many of its points (each costs ~0.2 s).
+theory:
+  branch_points: 40

@@ -73,7 +73,14 @@ properties:
           - const: auto
           - {type: array, items: {$ref: "#/$defs/angle"}, uniqueItems: true}
     required: [orbit_range_deg, orbit_dsmax, timeout_s, tolerance, sweep_deg]
-required: [aircraft, reading, readings, kinematics, alpha0_grid, figure_angles, cases_deg, simulation, continuation]
+  theory:
+    type: object
+    additionalProperties: false
+    properties:
+      branch_points: {type: integer, minimum: 2, maximum: 10000}
+    required: [branch_points]
+required: [aircraft, reading, readings, kinematics, alpha0_grid, figure_angles, cases_deg, simulation, continuation,
+           theory]
 $defs:
   angle: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90}
   angle_or_auto:

@@ -120,7 +120,7 @@ def test_no_paper_value_and_every_figure(builds, name):
 def test_summary_keys(builds, pipeline):
     """The keys every summary has, whatever the regime; `stated` only where the data file states results."""
     keys = {"reading", "regime", "statements", "regime_details", "angles", "onset_deg", "linear", "linear_scan",
-            "cases", "checks", "continuation"}
+            "cases", "checks", "continuation", "theory"}
     for name in AIRCRAFT:
         assert set(_summary(builds, name)) == keys
     default = json.loads((pipeline / DEFAULT / "summary.json").read_text())
@@ -130,8 +130,17 @@ def test_summary_keys(builds, pipeline):
                                       "sweep_deg", "orbit_range_deg"}
     assert set(default["onset_deg"]) == {"eigenvalue", "mts_mu", "continuation"}
     case = default["cases"]["31.0"]
-    assert set(case) == {"p1", "analytic", "numerical", "numerical_cubic", "analytic_time_history", "errors",
-                         "third_mode"}
+    assert set(case) == {"p1", "analytic", "analytic_fifth_order", "numerical", "numerical_cubic",
+                         "analytic_time_history", "errors", "third_mode"}
+    assert set(case["analytic_fifth_order"]) == set(case["analytic"])
+    theory = default["theory"]
+    assert set(theory) == {"p1_hopf", "error_budget", "paper", "third_order", "fifth_order"}
+    assert set(theory["p1_hopf"]) == {"paper_mts", "exact", "lyapunov"}
+    assert theory["p1_hopf"]["exact"] == pytest.approx(theory["p1_hopf"]["lyapunov"], rel=1e-6)
+    assert sum(theory["error_budget"].values()) == pytest.approx(
+        100 * (theory["p1_hopf"]["paper_mts"] - theory["p1_hopf"]["exact"]) / abs(theory["p1_hopf"]["exact"]), abs=1e-6)
+    for order in ("paper", "third_order", "fifth_order"):
+        assert set(theory[order]) == {"within_1pct_deg", "within_5pct_deg"}
 
 
 def test_classify_several_onsets_and_no_dutch_roll():

@@ -249,16 +249,22 @@ def fig7(history, angle, t_max=20.0, step=0.01):
     return fig, table
 
 
-def fig_bifurcation(branch, comparison, sweep, tolerance, alpha_range):
-    """Beyond the paper: the continued wing-rock branch (AUTO), the analytic amplitude
-    sqrt(-mu/(2 p1)) and long simulations, with the analytic error against continuation; without a
-    branch (no onset) the axes span ``alpha_range`` (deg) and say so."""
+#: Higher orders of the amplitude equation drawn beside the paper's (orders.csv columns, label, colour).
+ORDERS = (("third_order", "exact third order", "C1"), ("fifth_order", "fifth order", "C2"))
+
+
+def fig_bifurcation(branch, comparison, orders, sweep, tolerance, alpha_range):
+    """Beyond the paper: the continued wing-rock branch (AUTO), the analytic amplitude sqrt(-mu/(2 p1)), the
+    exact third and the fifth order (``orders``: orders.csv) and long simulations, with each theory's error
+    against continuation; without a branch (no onset) the axes span ``alpha_range`` (deg) and say so."""
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 6.0), height_ratios=(2, 1))
     a, amp, stable = branch["alpha0_deg"], branch["beta_amp"], branch["stable"] > 0.5
     top.plot(a, np.where(stable, amp, np.nan), color="k", label="continuation (AUTO), stable")
     top.plot(a, np.where(~stable, amp, np.nan), color="k", ls="--", label="continuation (AUTO), unstable")
     top.plot(comparison["alpha0_deg"], comparison["beta_amp_analytic"], color="C3", ls="--",
-             label=r"analytic $\sqrt{-\mu/(2p_1)}$")
+             label=r"paper's MTS $\sqrt{-\mu/(2p_1)}$")
+    for key, label, colour in ORDERS:
+        top.plot(orders["alpha0_deg"], orders[f"beta_amp_{key}"], color=colour, ls="-.", lw=1.0, label=label)
     if not len(a):
         top.text(0.5, 0.5, "no onset in the validity range: no branch", transform=top.transAxes, ha="center")
         top.set_xlim(*alpha_range)
@@ -269,13 +275,18 @@ def fig_bifurcation(branch, comparison, sweep, tolerance, alpha_range):
     top.set_ylabel(r"$\beta$ amplitude (rad)")
     top.legend(fontsize=8)
     top.set_title("Wing-rock branch: continuation, theory and simulation")
-    bottom.plot(comparison["alpha0_deg"], 100 * comparison["relative_error"], color="C3")
+    bottom.plot(comparison["alpha0_deg"], 100 * comparison["relative_error"], color="C3", label="paper's MTS")
+    for key, label, colour in ORDERS:
+        bottom.plot(orders["alpha0_deg"], 100 * orders[f"relative_error_{key}"], color=colour, ls="-.", lw=1.0,
+                    label=label)
     bottom.axhspan(-100 * tolerance, 100 * tolerance, color="0.85", label=f"within {100 * tolerance:.0f}%")
-    bottom.set_ylabel("analytic error (%)")
+    bottom.set_ylabel("error against AUTO (%)")
     bottom.set_xlabel(r"$\alpha_0$ (deg)")
-    bottom.legend(fontsize=8)
+    bottom.legend(fontsize=7, ncol=2)
     table = {"alpha0_deg": a, "beta_amp_continuation": amp, "stable": branch["stable"],
              "beta_amp_analytic": comparison["beta_amp_analytic"],
              "relative_error": comparison["relative_error"],
+             "orders_alpha0_deg": orders["alpha0_deg"],
+             **{f"beta_amp_{key}": orders[f"beta_amp_{key}"] for key, _, _ in ORDERS},
              "sweep_alpha0_deg": np.array(angles), "sweep_beta_amp_simulation": np.array(sims, dtype=float)}
     return fig, table

@@ -153,12 +153,13 @@ def markdown(summaries: dict[str, dict], source: str, name: str) -> str:
             sim = _fmt(num.get("beta_amp")) if num["status"] == "ok" else f"{num['status']} at t = {num['t_stop']:.1f} s"
             theory = (_fmt(ana.get("beta_amp")) if ana["envelope"] not in ("diverges", "none") else
                       f"diverges at t = {ana['t_diverge']:.1f} s" if ana["envelope"] == "diverges" else "none")
-            rows.append((r, angle_key(a), sim, theory,
+            fifth = c.get("analytic_fifth_order", {}).get("beta_amp")
+            rows.append((r, angle_key(a), sim, theory, _fmt(fifth),
                          _fmt(_pct(amp_err), "+.1f") + ("" if cycle or amp_err is None else " (decay rate)"),
                          _fmt(_pct(e.get("lateral_freq")), "+.3f"), _fmt(e.get("theta_mean_abs"), "+.4f"),
                          _fmt(_pct(e.get("rise_time")), "+.1f"),
                          c["numerical_cubic"]["status"] + ("" if c["numerical_cubic"]["limit_cycle"] else ", no cycle")))
-    out += _table(("reading", "alpha0", "beta amp (sim)", "beta amp (analytic)", "amp err %", "freq err %",
+    out += _table(("reading", "alpha0", "beta amp (sim)", "beta amp (analytic)", "beta amp (5th order)", "amp err %", "freq err %",
                    "theta offset err (rad)", "rise time err %", "cubic model"), rows) + [""]
     out += ["## Independent checks of the theory", ""]
     rows = []
@@ -187,4 +188,36 @@ def markdown(summaries: dict[str, dict], source: str, name: str) -> str:
     if rows:
         out += _table(("reading", "alpha0", "beta amp, continuation", "beta amp, simulation", "simulation",
                        "beta amp, analytic"), rows)
+    out += [""] + _theory_section(summaries)
     return "\n".join(out) + "\n"
+
+
+#: Labels of the theories compared with the continued branch (summary "theory" keys).
+THEORIES = {"paper": "paper's MTS (Eq. 10 ordering)", "third_order": "exact third order", "fifth_order": "fifth order"}
+
+
+def _theory_section(summaries):
+    """Beyond the paper: p1 at the Hopf point three ways, the paper's error budget, accuracy of each order."""
+    out = ["## Beyond the paper: how good is the paper's theory, and a consistent one", "",
+           "p1 at the Hopf point from the paper's MTS, from the exact third-order reduction (full linear operator: "
+           "exact Dutch-roll eigenvector and adjoint, damped pitch response; `wingrock.normal_form`) and from the first "
+           "Lyapunov coefficient of the full model (Kuznetsov); the paper's error split into its approximations "
+           "(Shapley shares in percent of |p1 exact|, adding up to the total; `wingrock.error_budget`).", ""]
+    rows = []
+    for r, s in summaries.items():
+        th = s["theory"]
+        p1, budget = th["p1_hopf"], th["error_budget"] or {}
+        rows.append((r, _fmt(p1["paper_mts"], ".5f"), _fmt(p1["exact"], ".7f"), _fmt(p1["lyapunov"], ".7f"),
+                     *(_fmt(budget.get(k), "+.2f") for k in ("pitch_damping", "eigenvector", "adjoint",
+                                                              "hopf_frequency"))))
+    out += _table(("reading", "p1 paper (MTS)", "p1 exact third order", "p1 Lyapunov", "pitch damping %",
+                   "eigenvector %", "adjoint %", "Hopf frequency %"), rows) + [""]
+    out += ["Where each theory's beta amplitude stays within 1% and 5% of the continued branch (deg); the "
+            "per-point values are in `continuation/<reading>/orders.csv`.", ""]
+    rows = []
+    for r, s in summaries.items():
+        for key, label in THEORIES.items():
+            ranges = s["theory"][key]
+            rows.append((r, label, *("none" if ranges[t] is None else f"{ranges[t][0]:.2f} - {ranges[t][1]:.2f}"
+                                     for t in ("within_1pct_deg", "within_5pct_deg"))))
+    return out + _table(("reading", "theory", "within 1%", "within 5%"), rows)

@@ -21,7 +21,7 @@ from .aircraft import Aircraft
 from .linear import dutch_roll
 from .predict import Predictor
 
-__all__ = ["ORDERS", "TOLERANCES", "AircraftNormalForm", "longest_run", "theory_summary"]
+__all__ = ["ORDERS", "TOLERANCES", "AircraftNormalForm", "longest_run", "order_amplitudes", "theory_summary"]
 
 #: Orders of the theory summarised by :func:`theory_summary` (the paper's MTS is "paper").
 ORDERS = {"third_order": 3, "fifth_order": 5}
@@ -92,26 +92,33 @@ def longest_run(alpha_deg, ok) -> list[float] | None:
     return None if best is None else [float(alpha_deg[best[0]]), float(alpha_deg[best[1] - 1])]
 
 
+def order_amplitudes(ac: Aircraft, cubic: eom.CubicModel, alpha_deg) -> dict[str, np.ndarray]:
+    """Predicted beta amplitude over ``alpha_deg`` of the paper's MTS ("paper") and of each of :data:`ORDERS`
+    (nan where a theory predicts no stable cycle)."""
+    a = np.asarray(alpha_deg, dtype=float)
+    predictor = Predictor(ac, cubic)
+    out = {"paper": np.array([np.nan if not s.limit_cycle else s.beta_amp for s in map(predictor.steady, a)])}
+    for key, order in ORDERS.items():
+        out[key] = AircraftNormalForm(ac, order).beta_amplitude(a) if len(a) else np.array([])
+    return out
+
+
 def theory_summary(ac: Aircraft, cubic: eom.CubicModel, branch_alpha_deg, branch_beta_amp,
-                   hopf_deg: float | None) -> dict:
+                   hopf_deg: float | None, amplitudes: dict | None = None) -> dict:
     """``theory`` of summary.json: p1 at the Hopf point (paper's MTS, exact third order, first
     Lyapunov coefficient), the paper's error budget (percent of |p1_exact|, see
     :mod:`wingrock.error_budget`) and, for the paper and each of :data:`ORDERS`, the alpha0 ranges
     over the branch points where the beta amplitude is within each of :data:`TOLERANCES` of the
-    continued branch. None values where there is no Hopf point or no stable cycle."""
+    continued branch (``amplitudes``: :func:`order_amplitudes` at the branch points, computed when not
+    given). None values where there is no Hopf point or no stable cycle."""
     predictor = Predictor(ac, cubic)
     a = np.asarray(branch_alpha_deg, dtype=float)
     reference = np.asarray(branch_beta_amp, dtype=float)
-    amplitudes = {"paper": np.array([np.nan if not s.limit_cycle else s.beta_amp
-                                     for s in map(predictor.steady, a)])}
+    amplitudes = order_amplitudes(ac, cubic, a) if amplitudes is None else amplitudes
     exact, budget, lyapunov = None, None, None
-    for key, order in ORDERS.items():
-        model = AircraftNormalForm(ac, order)
-        amplitudes[key] = model.beta_amplitude(a) if len(a) else np.array([])
-        if order == 3 and hopf_deg is not None:
-            nf = model.normal_form(hopf_deg)
-            exact = None if nf is None else nf.p1
     if hopf_deg is not None:
+        nf = AircraftNormalForm(ac, 3).normal_form(hopf_deg)
+        exact = None if nf is None else nf.p1
         lyapunov = predictor.p1_lyapunov(hopf_deg)
         budget = error_budget.error_budget(error_budget.ingredients(cubic, hopf_deg))["pieces_percent"]
     out = {"p1_hopf": {"paper_mts": None if hopf_deg is None else predictor.parameters(hopf_deg)["p1"],

@@ -53,5 +53,6 @@ FIGURE_NOTEBOOKS = {
     "fig_bifurcation": {"inputs": {"branch_csv": f"{CONTINUATION}/branch.csv",
                                    "comparison_csv": f"{CONTINUATION}/comparison.csv",
                                    "comparison_json": f"{CONTINUATION}/comparison.json",
+                                   "orders_csv": f"{CONTINUATION}/orders.csv",
                                    "parameters_csv": f"{ANALYSIS}/parameters.csv"}},
 }

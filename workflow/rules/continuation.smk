@@ -40,3 +40,25 @@ rule compare_branch:
         f"{RES}/benchmarks/compare_branch/{{reading}}.tsv"
     script:
         "../scripts/compare_branch.py"
+
+
+rule analyse_theory:
+    """Beyond the paper: exact third and fifth order against the branch, the paper's error budget."""
+    input:
+        code=source_files("workflow/scripts/analyse_theory.py"),
+        branch=rules.continue_branch.output.csv,
+        continuation=rules.continue_branch.output.summary,
+        aircraft=rules.parse_appendix.output.json,
+        coefficients=rules.derive_eom.output.json,
+        analysis=f"{RES}/analysis/{{reading}}/summary.json",
+    output:
+        csv=f"{RES}/continuation/{{reading}}/orders.csv",
+        summary=f"{RES}/continuation/{{reading}}/theory.json",
+    params:
+        points=config["theory"]["branch_points"],
+    log:
+        f"{RES}/logs/analyse_theory/{{reading}}.log",
+    benchmark:
+        f"{RES}/benchmarks/analyse_theory/{{reading}}.tsv"
+    script:
+        "../scripts/analyse_theory.py"

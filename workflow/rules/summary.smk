@@ -6,7 +6,8 @@ rule merge_summary:
     input:
         parts=lambda w: [f"{RES}/eom/{w.reading}/linear.json", f"{RES}/analysis/{w.reading}/summary.json",
                          *simulations(w.reading, "cases_deg"), f"{RES}/continuation/{w.reading}/summary.json",
-                         f"{RES}/continuation/{w.reading}/comparison.json"],
+                         f"{RES}/continuation/{w.reading}/comparison.json",
+                         f"{RES}/continuation/{w.reading}/theory.json"],
         code=source_files("workflow/scripts/merge_summary.py"),
     output:
         f"{RES}/summaries/{{reading}}.json",

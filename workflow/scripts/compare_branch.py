@@ -9,21 +9,9 @@ import math
 import numpy as np
 
 from wingrock import aircraft, eom, mts, predict
+from wingrock.theory import longest_run
 from wingrock.files import read_json, read_table, write_json, write_table
 from wingrock.pipeline import log, run_step
-
-
-def longest_run(a, ok):
-    """[first, last] alpha0 of the longest run of consecutive branch points where ``ok`` holds."""
-    best, start = None, None
-    for i, flag in enumerate(list(ok) + [False]):
-        if flag and start is None:
-            start = i
-        elif not flag and start is not None:
-            if best is None or i - start > best[1] - best[0]:
-                best = (start, i)
-            start = None
-    return None if best is None else [float(a[best[0]]), float(a[best[1] - 1])]
 
 
 def main(sm):
