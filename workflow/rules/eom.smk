@@ -9,6 +9,8 @@ rule parse_appendix:
         json=f"{RES}/aircraft/{{reading}}.json",
     log:
         f"{RES}/logs/parse_appendix/{{reading}}.log",
+    benchmark:
+        f"{RES}/benchmarks/parse_appendix/{{reading}}.tsv"
     script:
         "../scripts/parse_appendix.py"
 
@@ -42,6 +44,8 @@ rule tabulate_coefficients:
         grid=config["alpha0_grid"],
     log:
         f"{RES}/logs/tabulate_coefficients/{{reading}}.log",
+    benchmark:
+        f"{RES}/benchmarks/tabulate_coefficients/{{reading}}.tsv"
     script:
         "../scripts/tabulate_coefficients.py"
 
@@ -57,5 +61,7 @@ rule analyse_linear:
         grid=config["alpha0_grid"],
     log:
         f"{RES}/logs/analyse_linear/{{reading}}.log",
+    benchmark:
+        f"{RES}/benchmarks/analyse_linear/{{reading}}.tsv"
     script:
         "../scripts/analyse_linear.py"

@@ -30,5 +30,7 @@ rule benchmark_simulation:
         simulation=config["simulation"],
     log:
         f"{RES}/logs/benchmark_simulation/{{reading}}_{{alpha0}}.log",
+    benchmark:
+        f"{RES}/benchmarks/benchmark_simulation/{{reading}}_{{alpha0}}.tsv"
     script:
         "../scripts/benchmark_simulation.py"

@@ -13,6 +13,8 @@ rule merge_summary:
         f"{RES}/summaries/{{reading}}.json",
     log:
         f"{RES}/logs/merge_summary/{{reading}}.log",
+    benchmark:
+        f"{RES}/benchmarks/merge_summary/{{reading}}.tsv"
     script:
         "../scripts/merge_summary.py"
 
@@ -39,5 +41,7 @@ rule write_report:
         readings=config["readings"],
     log:
         f"{RES}/logs/write_report.log",
+    benchmark:
+        f"{RES}/benchmarks/write_report.tsv"
     script:
         "../scripts/write_report.py"
