@@ -1,5 +1,6 @@
 """Shared fixtures: the repository root, the git-ignored output folder and pipeline builds."""
 
+import importlib.util
 import shutil
 import subprocess
 import sys
@@ -62,3 +63,12 @@ def fresh_dir(output_dir):
         path.mkdir(parents=True)
         return path
     return make
+
+
+@pytest.fixture(scope="session")
+def bench_rhs():
+    """benchmarks/bench_rhs.py as a module (its seeded cubic test field)."""
+    spec = importlib.util.spec_from_file_location("bench_rhs", REPO_ROOT / "benchmarks" / "bench_rhs.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module

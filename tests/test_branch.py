@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wingrock import aircraft, cases, continuation, eom, simulate
+from wingrock import aircraft, cases, continuation, eom, signals, simulate
 from wingrock.linear import Linearisation
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "generic_fighter.txt"
@@ -36,8 +36,8 @@ def test_continued_amplitude_equals_long_simulation(branch, alpha0_deg):
     sim = simulate.simulate(models.full, y0, 400.0, params=[math.radians(alpha0_deg)], dt=0.01)
     assert sim.ok
     for state in ("beta", "phi"):
-        simulated = simulate.steady_amplitude(sim.t, sim[state], 40.0)
+        simulated = signals.steady_amplitude(sim.t, sim[state], 40.0)
         continued = np.interp(alpha0_deg, res.alpha0_deg, res.amplitude[state])
         assert simulated == pytest.approx(continued, rel=0.01), state
-    theta_mean = simulate.steady_mean(sim.t, sim["theta"], 40.0)
+    theta_mean = signals.steady_mean(sim.t, sim["theta"], 40.0)
     assert theta_mean == pytest.approx(np.interp(alpha0_deg, res.alpha0_deg, res.mean["theta"]), rel=0.01)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import analytic, eom, simulate
+from . import analytic, eom, rhs, signals, simulate
 from .aircraft import Aircraft
 
 #: Validity of the small-attitude models: a bank or pitch beyond 90 deg is outside them.
@@ -46,7 +46,7 @@ def initial_states(ac: Aircraft, alpha0_deg: float, attitude: dict) -> tuple[lis
 class Models:
     """Compiled right-hand sides of both models, with alpha0 (rad) as a run-time parameter."""
 
-    def __init__(self, ac: Aircraft, cubic: eom.CubicModel, compile_rhs=simulate.compile_rhs, cache_dir=None):
+    def __init__(self, ac: Aircraft, cubic: eom.CubicModel, compile_rhs=rhs.compile_rhs, cache_dir=None):
         self.aircraft = ac
         self.full = compile_rhs(eom.Y, eom.as_floats(eom.full_model(ac)), (eom.a0,), cache_dir=cache_dir)
         self.cubic = compile_rhs(eom.X, eom.as_floats(cubic.first_order()), (eom.a0,), cache_dir=cache_dir)
@@ -55,20 +55,20 @@ class Models:
 def measure(t, beta, phi, theta, window: float) -> dict:
     """Steady amplitudes (half peak-to-peak over the final window), pitch mean, frequencies,
     the limit-cycle decision from the simulated envelope and the 95 % rise time of the roll."""
-    trend = simulate.amplitude_trend(t, phi, window)
+    trend = signals.amplitude_trend(t, phi, window)
     out = {"limit_cycle": trend.kind == "steady", "envelope": trend.kind,
            "envelope_growth_rate": trend.growth_rate,
-           "beta_amp": simulate.steady_amplitude(t, beta, window),
-           "phi_amp": simulate.steady_amplitude(t, phi, window),
-           "theta_amp": simulate.steady_amplitude(t, theta, window),
-           "theta_mean": simulate.steady_mean(t, theta, window)}
+           "beta_amp": signals.steady_amplitude(t, beta, window),
+           "phi_amp": signals.steady_amplitude(t, phi, window),
+           "theta_amp": signals.steady_amplitude(t, theta, window),
+           "theta_mean": signals.steady_mean(t, theta, window)}
     try:
-        out["lateral_freq"] = simulate.dominant_frequency(t, beta, window)
-        out["theta_freq"] = simulate.dominant_frequency(t, theta, window)
+        out["lateral_freq"] = signals.dominant_frequency(t, beta, window)
+        out["theta_freq"] = signals.dominant_frequency(t, theta, window)
         out["freq_ratio"] = out["theta_freq"] / out["lateral_freq"]
     except ValueError:  # no oscillation left to measure
         out["lateral_freq"] = out["theta_freq"] = out["freq_ratio"] = None
-    out["rise_time"] = simulate.rise_time(t, phi, 0.95, window) if out["limit_cycle"] else None
+    out["rise_time"] = signals.rise_time(t, phi, 0.95, window) if out["limit_cycle"] else None
     return out
 
 

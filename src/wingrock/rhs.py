@@ -1,0 +1,204 @@
+"""Code generation of a numba right-hand side from a sympy vector field.
+
+:func:`compile_rhs` turns a first-order field dx/dt = f(x; p) into a numba-compiled
+``rhs(t, y, p)`` with the signature :data:`SIGNATURE` that :mod:`wingrock.dop853` integrates;
+:func:`lambdify_rhs` is the plain ``sympy.lambdify`` reference used for checks and for
+:func:`wingrock.simulate.benchmark`.
+"""
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import os
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from typing import Callable, Mapping
+
+import numpy as np
+import sympy as sp
+from sympy.printing.pycode import PythonCodePrinter
+
+__all__ = ["SIGNATURE", "RHS", "compile_rhs", "lambdify_rhs"]
+
+#: numba signature of every generated right-hand side: dy/dt = rhs(t, y, p).
+SIGNATURE = "float64[:](float64, float64[:], float64[:])"
+
+
+@dataclass(frozen=True)
+class RHS:
+    """A compiled vector field ``func(t, y, p) -> dy/dt`` with ``p`` a float64 parameter array.
+
+    ``func`` is what :func:`wingrock.simulate.simulate` hands to ``solve_ivp`` (through ``args=(p,)``);
+    calling the object itself is the convenient, slower form ``rhs(t, y, p=None)``.
+    """
+
+    func: Callable
+    states: tuple[str, ...]
+    params: tuple[str, ...]
+    backend: str
+    compile_time: float
+    source: str = ""
+
+    def param_array(self, values=None) -> np.ndarray:
+        """Parameter values as the array ``func`` expects; ``values`` is a sequence in the
+        order of ``params`` or a mapping from parameter name (or symbol) to value."""
+        if values is None:
+            if self.params:
+                raise ValueError(f"parameter values required for {self.params}")
+            return np.zeros(0)
+        if isinstance(values, Mapping):
+            named = {str(k): float(v) for k, v in values.items()}
+            missing = [n for n in self.params if n not in named]
+            extra = sorted(set(named) - set(self.params))
+            if missing or extra:
+                raise ValueError(f"parameters missing {missing}, unknown {extra}")
+            values = [named[n] for n in self.params]
+        p = np.asarray(values, dtype=float).reshape(-1)
+        if p.size != len(self.params):
+            raise ValueError(f"expected {len(self.params)} parameter values, got {p.size}")
+        return p
+
+    def __call__(self, t, y, p=None):
+        return self.func(float(t), np.asarray(y, dtype=float), self.param_array(p))
+
+
+def _symbols(states, exprs, params):
+    states = tuple(sp.sympify(s) for s in states)
+    params = tuple(sp.sympify(s) for s in params)
+    exprs = [sp.sympify(e) for e in exprs]
+    if len(exprs) != len(states):
+        raise ValueError(f"{len(states)} states but {len(exprs)} expressions")
+    unknown = set().union(*(e.free_symbols for e in exprs)) - set(states) - set(params)
+    if unknown:
+        raise ValueError(f"expressions contain symbols that are neither states nor params: "
+                         f"{sorted(map(str, unknown))}")
+    return states, exprs, params
+
+
+_EXACT_INT = 2**53      # integers beyond this print as doubles (numba: int64 literals only)
+
+
+def _as_doubles(expr):
+    """``expr`` with every non-integer Rational and every integer larger than 2**53 in
+    magnitude replaced by the nearest double, as a Float: the generated code then holds one
+    float literal per coefficient instead of p/q (or a literal too large for int64, e.g.
+    241962000000000000000).  Exponents stay exact (x**(1/2) still prints as sqrt)."""
+    if expr.is_Rational:
+        if expr.is_Integer and abs(expr) <= _EXACT_INT:
+            return expr
+        return sp.Float(float(expr))
+    if expr.is_Pow:
+        return sp.Pow(_as_doubles(expr.base), expr.exp)
+    if not expr.args or expr.is_Atom:
+        return expr
+    return expr.func(*(_as_doubles(a) for a in expr.args))
+
+
+class _Printer(PythonCodePrinter):
+    """Python printer for numba: ``math.`` functions, floats printed round-trip exactly,
+    numbers that are not small integers as double literals (see :func:`_as_doubles`)."""
+
+    def __init__(self):
+        super().__init__({"fully_qualified_modules": True})
+
+    def _print_Float(self, expr):
+        return repr(float(expr))
+
+    def _print_Rational(self, expr):
+        return self._print_Integer(expr) if expr.is_Integer else repr(float(expr))
+
+    def _print_Integer(self, expr):
+        return str(expr.p) if abs(expr.p) <= _EXACT_INT else repr(float(expr))
+
+
+def _rhs_source(states, exprs, params) -> str:
+    """Source of a module defining ``rhs(t, y, p)``, common subexpressions hoisted."""
+    ys = sp.symbols(f"_y0:{len(states)}")
+    ps = sp.symbols(f"_p0:{len(params)}")
+    subs = dict(zip(states + params, ys + ps))
+    exprs = [_as_doubles(e.xreplace(subs)) for e in exprs]
+    temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("_c"), optimizations="basic")
+    printer = _Printer()
+    lines = [
+        "# generated by wingrock.rhs.compile_rhs; states "
+        + ", ".join(map(str, states)) + "; params " + ", ".join(map(str, params)),
+        "import math",
+        "import numba",
+        "import numpy as np",
+        "",
+        "",
+        f"@numba.njit({SIGNATURE!r}, cache=CACHE)",
+        "def rhs(t, y, p):",
+    ]
+    lines += [f"    {y} = y[{i}]" for i, y in enumerate(ys)]
+    lines += [f"    {q} = p[{i}]" for i, q in enumerate(ps)]
+    lines += [f"    {c} = {printer.doprint(v)}" for c, v in temps]
+    lines.append(f"    out = np.empty({len(ys)})")
+    lines += [f"    out[{i}] = {printer.doprint(e)}" for i, e in enumerate(reduced)]
+    lines.append("    return out")
+    return "\n".join(lines) + "\n"
+
+
+def compile_rhs(states, exprs, params=(), cache_dir=None) -> RHS:
+    """Compile the vector field ``d states/dt = exprs`` with numba.
+
+    Parameters
+    ----------
+    states : sequence of sympy symbols, the state vector x (its order is the order of y).
+    exprs : sequence of sympy expressions f(x; p), one per state (polynomials, sin, cos,
+        tan and anything else sympy prints as Python ``math``).
+    params : sequence of sympy symbols left symbolic and supplied at integration time.
+    cache_dir : directory for the generated module and numba's on-disk cache, or None for
+        an in-memory compile.  The module file is named by the SHA-256 of its source,
+        so changed expressions (or state/param order) can never pick up a stale cache.
+
+    The generated source (with common subexpressions eliminated) is in ``RHS.source``;
+    ``RHS.compile_time`` includes code generation.  For a 6-state, 150-term cubic field this
+    is ~1.3 s, ~0.2 s on a cache hit.
+    """
+    start = time.perf_counter()
+    states, exprs, params = _symbols(states, exprs, params)
+    source = _rhs_source(states, exprs, params)
+    if cache_dir is None:
+        namespace = {"CACHE": False}
+        exec(compile(source, "<wingrock.rhs.compile_rhs>", "exec"), namespace)
+        func = namespace["rhs"]
+    else:
+        digest = hashlib.sha256(source.encode()).hexdigest()[:20]
+        os.makedirs(cache_dir, exist_ok=True)
+        path = os.path.join(cache_dir, f"rhs_{digest}.py")
+        if not os.path.exists(path):
+            # Write-then-rename: concurrent workers never import a half-written file and
+            # an existing file keeps its mtime, which numba's cache index is keyed on.
+            fd, tmp = tempfile.mkstemp(dir=cache_dir, suffix=".tmp")
+            with os.fdopen(fd, "w") as fh:
+                fh.write(source.replace("cache=CACHE", "cache=True"))
+            os.replace(tmp, path)
+        name = f"wingrock_rhs_{digest}"
+        module = sys.modules.get(name)
+        if module is None:
+            spec = importlib.util.spec_from_file_location(name, path)
+            module = importlib.util.module_from_spec(spec)
+            # numba's cached code re-imports its module by name when it is loaded
+            sys.modules[name] = module
+            spec.loader.exec_module(module)
+        func = module.rhs
+    return RHS(func, tuple(map(str, states)), tuple(map(str, params)), "numba",
+               time.perf_counter() - start, source)
+
+
+def lambdify_rhs(states, exprs, params=()) -> RHS:
+    """The same vector field through plain ``sympy.lambdify(modules='numpy')``: the slow
+    reference implementation, independent of :func:`compile_rhs`'s code generation."""
+    states, exprs, params = _symbols(states, exprs, params)
+    start = time.perf_counter()
+    f = sp.lambdify([states, params], exprs, modules="numpy")
+
+    def func(t, y, p):
+        return np.array(f(y, p), dtype=float)
+
+    return RHS(func, tuple(map(str, states)), tuple(map(str, params)), "lambdify",
+               time.perf_counter() - start)
+
