@@ -1,4 +1,5 @@
 """Tests of wingrock.rhs: generated right-hand sides against sympy, and the on-disk cache."""
+import hashlib
 import os
 import subprocess
 import sys
@@ -7,7 +8,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from wingrock import rhs
 from wingrock.rhs import compile_rhs, lambdify_rhs
+from wingrock.simulate import simulate
 
 x, v = sp.symbols("x v")
 
@@ -72,19 +75,81 @@ def test_disk_cache_reused_and_invalidated(tmp_path):
         compile_rhs([x, v], [v, -k * x])
 
 
-def test_disk_cache_across_processes(tmp_path):
-    # a fresh interpreter must load numba's cached machine code, not recompile or fail
-    # (nor recompile the integrator, compiled and cached once for every rhs)
-    code = ("import sys, sympy as sp; from wingrock.rhs import compile_rhs\n"
-            "from wingrock.simulate import simulate; from wingrock.dop853 import integrate as integ\n"
-            "x, v = sp.symbols('x v')\n"
-            f"r = compile_rhs([x, v], [v, sp.sin(x) - x**3], cache_dir={str(tmp_path)!r})\n"
-            "s = simulate(r, [1.0, 0.0], 1.0)\n"
-            "print(sum(r.func.stats.cache_hits.values()), r(0, [1.0, 2.0])[1],\n"
-            "      sum(integ.stats.cache_hits.values()), sum(integ.stats.cache_misses.values()))")
+def test_cache_hit_skips_code_generation(tmp_path, monkeypatch):
+    first = compile_rhs([x, v], [v, -x - 0.2 * x**3], cache_dir=tmp_path)
+    (path,) = tmp_path.glob("rhs_*.py")
+    assert path.name == f"rhs_{rhs.cache_key([x, v], [v, -x - 0.2 * x**3], [])}.py"
+    monkeypatch.delitem(sys.modules, f"wingrock_rhs_{path.stem[4:]}")   # as in a new process
+    monkeypatch.setattr(rhs, "_rhs_source", lambda *a, **k: pytest.fail("code generated on a hit"))
+    again = compile_rhs([x, v], [v, -x - 0.2 * x**3], cache_dir=tmp_path)
+    assert again.func is not first.func and again.source == first.source
+    y = np.array([0.3, -1.1])
+    assert again(0, y).tobytes() == first(0, y).tobytes()
+
+
+def test_writer_keeps_a_module_another_job_wrote_first(tmp_path, monkeypatch):
+    # another job writes the module between our existence check and our write: ours is dropped
+    # and the file, whose mtime numba's cache index is keyed on, stays untouched
+    generate = rhs._rhs_source
+    target = tmp_path / f"rhs_{rhs.cache_key([x, v], [v, -x], [])}.py"
+
+    def racing(*args, **kwargs):
+        target.write_text(generate(*args, **kwargs))
+        os.utime(target, ns=(1, 1))
+        return generate(*args, **kwargs)
+
+    monkeypatch.setattr(rhs, "_rhs_source", racing)
+    field = compile_rhs([x, v], [v, -x], cache_dir=tmp_path)
+    assert target.stat().st_mtime_ns == 1 and field(0, [1.0, 0.0])[1] == -1.0
+    assert [p.name for p in tmp_path.iterdir() if p.is_file()] == [target.name]   # no temporary left
+
+
+_CHILD = """import hashlib, sys, sympy as sp
+from wingrock.rhs import compile_rhs
+from wingrock.simulate import simulate
+from wingrock.dop853 import integrate
+x, v = sp.symbols('x v')
+r = compile_rhs([x, v], [v, sp.sin(x) - x**3], cache_dir=sys.argv[1])
+s = simulate(r, [1.0, 0.0], 5.0)
+print(sum(r.func.stats.cache_hits.values()), sum(r.func.stats.cache_misses.values()),
+      sum(integrate.stats.cache_hits.values()), sum(integrate.stats.cache_misses.values()),
+      hashlib.sha256(s.x.tobytes()).hexdigest())
+"""
+
+
+def _children(cache_dir, n):
+    """Run _CHILD in ``n`` fresh interpreters at once; their printed words."""
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
-    out = [subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
-                          text=True, check=True).stdout.split() for _ in range(2)]
-    assert [o[0] for o in out] == ["0", "1"]
-    assert float(out[1][1]) == pytest.approx(np.sin(1.0) - 1.0, rel=1e-15)
-    assert [o[2:] for o in out] == [["1", "0"], ["1", "0"]]
+    procs = [subprocess.Popen([sys.executable, "-c", _CHILD, str(cache_dir)], env=env, text=True,
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE) for _ in range(n)]
+    outs = [p.communicate() for p in procs]
+    assert all(p.returncode == 0 for p in procs), [err for _, err in outs]
+    return [out.split() for out, _ in outs]
+
+
+def test_disk_cache_across_processes(tmp_path):
+    # a fresh interpreter loads numba's cached machine code: no recompile of the rhs (nor of the
+    # integrator, compiled and cached once for every rhs), and bit for bit the same history as
+    # an in-memory compile
+    (first,), (second,) = _children(tmp_path, 1), _children(tmp_path, 1)
+    assert first[:2] == ["0", "1"] and second[:2] == ["1", "0"]
+    assert first[2:4] == second[2:4] == ["1", "0"]
+    memory = simulate(compile_rhs([x, v], [v, sp.sin(x) - x**3]), [1.0, 0.0], 5.0)
+    assert first[4] == second[4] == hashlib.sha256(memory.x.tobytes()).hexdigest()
+
+
+def test_two_jobs_racing_for_one_entry_both_succeed(tmp_path):
+    a, b = _children(tmp_path, 2)
+    assert a[4] == b[4]
+    entry = f"rhs_{rhs.cache_key([x, v], [v, sp.sin(x) - x**3], [])}.py"
+    assert [p.name for p in tmp_path.iterdir() if p.is_file()] == [entry]
+    (again,) = _children(tmp_path, 1)
+    assert again[:2] == ["1", "0"] and again[4] == a[4]
+
+
+def test_default_cache_dir(monkeypatch, tmp_path):
+    monkeypatch.setenv(rhs.CACHE_ENV, str(tmp_path / "mine"))
+    assert rhs.default_cache_dir() == tmp_path / "mine"
+    monkeypatch.delenv(rhs.CACHE_ENV)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    assert rhs.default_cache_dir() == tmp_path / "wingrock" / "rhs"

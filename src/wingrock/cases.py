@@ -46,10 +46,12 @@ def initial_states(ac: Aircraft, alpha0_deg: float, attitude: dict) -> tuple[lis
 class Models:
     """Compiled right-hand sides of both models, with alpha0 (rad) as a run-time parameter."""
 
-    def __init__(self, ac: Aircraft, cubic: eom.CubicModel, compile_rhs=rhs.compile_rhs, cache_dir=None):
+    def __init__(self, ac: Aircraft, cubic: eom.CubicModel, cache_dir=None):
+        """``cache_dir``: the compile cache (default :func:`wingrock.rhs.default_cache_dir`)."""
+        cache_dir = cache_dir or rhs.default_cache_dir()
         self.aircraft = ac
-        self.full = compile_rhs(eom.Y, eom.as_floats(eom.full_model(ac)), (eom.a0,), cache_dir=cache_dir)
-        self.cubic = compile_rhs(eom.X, eom.as_floats(cubic.first_order()), (eom.a0,), cache_dir=cache_dir)
+        self.full = rhs.compile_rhs(eom.Y, eom.as_floats(eom.full_model(ac)), (eom.a0,), cache_dir=cache_dir)
+        self.cubic = rhs.compile_rhs(eom.X, eom.as_floats(cubic.first_order()), (eom.a0,), cache_dir=cache_dir)
 
 
 def measure(t, beta, phi, theta, window: float) -> dict:
@@ -76,12 +78,12 @@ def simulate_models(models: Models, alpha0_deg: float, attitude: dict, s: Settin
     """Integrate both models; returns {model: (Simulation, measurements)}."""
     y0, x0 = initial_states(models.aircraft, alpha0_deg, attitude)
     out = {}
-    for name, rhs, z0 in (("numerical", models.full, y0), ("numerical_cubic", models.cubic, x0)):
-        sim = simulate.simulate(rhs, z0, s.t_end, params=[math.radians(alpha0_deg)], rtol=s.rtol, atol=s.atol,
+    for name, field, z0 in (("numerical", models.full, y0), ("numerical_cubic", models.cubic, x0)):
+        sim = simulate.simulate(field, z0, s.t_end, params=[math.radians(alpha0_deg)], rtol=s.rtol, atol=s.atol,
                                 dt=s.dt, validity=VALIDITY)
         # wall times go to the log only: the summary must be byte-identical between builds
         result = {"status": sim.status, "message": sim.message, "t_stop": sim.t_stop,
-                  "initial_state": dict(zip(rhs.states, z0))}
+                  "initial_state": dict(zip(field.states, z0))}
         if sim.ok:
             result.update(measure(sim.t, sim["beta"], sim["phi"], sim["theta"], s.window))
         else:

@@ -4,6 +4,11 @@
 ``rhs(t, y, p)`` with the signature :data:`SIGNATURE` that :mod:`wingrock.dop853` integrates;
 :func:`lambdify_rhs` is the plain ``sympy.lambdify`` reference used for checks and for
 :func:`wingrock.simulate.benchmark`.
+
+With a ``cache_dir`` (the pipeline uses :func:`default_cache_dir`) a field is generated and
+compiled once per machine: the module ``rhs_<key>.py``, keyed by :func:`cache_key`, is written
+there once (atomically, so jobs may race) and imported, and numba keeps its machine code in
+``__pycache__`` beside it.
 """
 from __future__ import annotations
 
@@ -14,16 +19,19 @@ import sys
 import tempfile
 import time
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Callable, Mapping
 
 import numpy as np
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
-__all__ = ["SIGNATURE", "RHS", "compile_rhs", "lambdify_rhs"]
+__all__ = ["SIGNATURE", "CACHE_ENV", "RHS", "compile_rhs", "lambdify_rhs", "cache_key", "default_cache_dir"]
 
 #: numba signature of every generated right-hand side: dy/dt = rhs(t, y, p).
 SIGNATURE = "float64[:](float64, float64[:], float64[:])"
+#: Environment variable that overrides :func:`default_cache_dir`.
+CACHE_ENV = "WINGROCK_CACHE_DIR"
 
 
 @dataclass(frozen=True)
@@ -113,8 +121,9 @@ class _Printer(PythonCodePrinter):
         return str(expr.p) if abs(expr.p) <= _EXACT_INT else repr(float(expr))
 
 
-def _rhs_source(states, exprs, params) -> str:
-    """Source of a module defining ``rhs(t, y, p)``, common subexpressions hoisted."""
+def _rhs_source(states, exprs, params, cache: bool) -> str:
+    """Source of a module defining ``rhs(t, y, p)``, common subexpressions hoisted; ``cache``
+    is numba's ``cache=`` (machine code kept beside a module file)."""
     ys = sp.symbols(f"_y0:{len(states)}")
     ps = sp.symbols(f"_p0:{len(params)}")
     subs = dict(zip(states + params, ys + ps))
@@ -129,7 +138,7 @@ def _rhs_source(states, exprs, params) -> str:
         "import numpy as np",
         "",
         "",
-        f"@numba.njit({SIGNATURE!r}, cache=CACHE)",
+        f"@numba.njit({SIGNATURE!r}, cache={cache})",
         "def rhs(t, y, p):",
     ]
     lines += [f"    {y} = y[{i}]" for i, y in enumerate(ys)]
@@ -141,6 +150,53 @@ def _rhs_source(states, exprs, params) -> str:
     return "\n".join(lines) + "\n"
 
 
+def default_cache_dir() -> Path:
+    """``$WINGROCK_CACHE_DIR``, else ``$XDG_CACHE_HOME/wingrock/rhs``, else ``~/.cache/wingrock/rhs``:
+    one folder per user and machine, outside the clone, shared by every build and job."""
+    if os.environ.get(CACHE_ENV):
+        return Path(os.environ[CACHE_ENV])
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "wingrock" / "rhs"
+
+
+# The generated code depends on the field and on this generator: its source and sympy's printers.
+_GENERATOR = Path(__file__).read_bytes() + sp.__version__.encode()
+
+
+def cache_key(states, exprs, params) -> str:
+    """SHA-256 (20 hex digits) of the field (sympy's ``srepr`` of states, expressions and
+    parameters, in order) and of the generator; computing it is ~10x cheaper than generating
+    the code."""
+    field = sp.srepr((tuple(states), tuple(exprs), tuple(params))).encode()
+    return hashlib.sha256(_GENERATOR + field).hexdigest()[:20]
+
+
+def _write_once(path: Path, text: str) -> None:
+    """Create ``path`` holding ``text`` atomically, keeping a file another process wrote first:
+    readers never see a half-written module, and its mtime (numba's cache index is keyed on
+    it) never changes."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.link(tmp, path)
+    except FileExistsError:
+        pass
+    finally:
+        os.unlink(tmp)
+
+
+def _import(path: Path):
+    name = f"wingrock_rhs_{path.stem.removeprefix('rhs_')}"
+    module = sys.modules.get(name)
+    if module is None:
+        spec = importlib.util.spec_from_file_location(name, path)
+        module = importlib.util.module_from_spec(spec)
+        # numba's cached code re-imports its module by name when it is loaded
+        sys.modules[name] = module
+        spec.loader.exec_module(module)
+    return module
+
+
 def compile_rhs(states, exprs, params=(), cache_dir=None) -> RHS:
     """Compile the vector field ``d states/dt = exprs`` with numba.
 
@@ -150,41 +206,29 @@ def compile_rhs(states, exprs, params=(), cache_dir=None) -> RHS:
     exprs : sequence of sympy expressions f(x; p), one per state (polynomials, sin, cos,
         tan and anything else sympy prints as Python ``math``).
     params : sequence of sympy symbols left symbolic and supplied at integration time.
-    cache_dir : directory for the generated module and numba's on-disk cache, or None for
-        an in-memory compile.  The module file is named by the SHA-256 of its source,
-        so changed expressions (or state/param order) can never pick up a stale cache.
+    cache_dir : folder for the generated module ``rhs_<key>.py`` and numba's cache of its machine
+        code (``__pycache__`` there), e.g. :func:`default_cache_dir`; None compiles in memory.
+        The key is :func:`cache_key`: changed expressions, state or parameter order, or a
+        changed generator never pick up a stale module, and a hit skips code generation.
 
     The generated source (with common subexpressions eliminated) is in ``RHS.source``;
     ``RHS.compile_time`` includes code generation.  For a 6-state, 150-term cubic field this
-    is ~1.3 s, ~0.2 s on a cache hit.
+    is ~1.3 s, ~0.05 s on a cache hit.
     """
     start = time.perf_counter()
     states, exprs, params = _symbols(states, exprs, params)
-    source = _rhs_source(states, exprs, params)
     if cache_dir is None:
-        namespace = {"CACHE": False}
+        source = _rhs_source(states, exprs, params, cache=False)
+        namespace = {}
         exec(compile(source, "<wingrock.rhs.compile_rhs>", "exec"), namespace)
         func = namespace["rhs"]
     else:
-        digest = hashlib.sha256(source.encode()).hexdigest()[:20]
-        os.makedirs(cache_dir, exist_ok=True)
-        path = os.path.join(cache_dir, f"rhs_{digest}.py")
-        if not os.path.exists(path):
-            # Write-then-rename: concurrent workers never import a half-written file and
-            # an existing file keeps its mtime, which numba's cache index is keyed on.
-            fd, tmp = tempfile.mkstemp(dir=cache_dir, suffix=".tmp")
-            with os.fdopen(fd, "w") as fh:
-                fh.write(source.replace("cache=CACHE", "cache=True"))
-            os.replace(tmp, path)
-        name = f"wingrock_rhs_{digest}"
-        module = sys.modules.get(name)
-        if module is None:
-            spec = importlib.util.spec_from_file_location(name, path)
-            module = importlib.util.module_from_spec(spec)
-            # numba's cached code re-imports its module by name when it is loaded
-            sys.modules[name] = module
-            spec.loader.exec_module(module)
-        func = module.rhs
+        path = Path(cache_dir) / f"rhs_{cache_key(states, exprs, params)}.py"
+        if not path.exists():
+            path.parent.mkdir(parents=True, exist_ok=True)
+            _write_once(path, _rhs_source(states, exprs, params, cache=True))
+        source = path.read_text(encoding="utf-8")
+        func = _import(path).rhs
     return RHS(func, tuple(map(str, states)), tuple(map(str, params)), "numba",
                time.perf_counter() - start, source)
 

@@ -9,8 +9,8 @@ from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq
 
 __all__ = [
-    "WINDOW_S", "STEADY_TOL", "FLOOR", "envelope", "amplitude_envelope", "steady_amplitude", "Trend", "amplitude_trend",
-    "limit_cycle", "steady_mean", "dominant_frequency", "rise_time",
+    "WINDOW_S", "STEADY_TOL", "FLOOR", "envelope", "amplitude_envelope", "steady_amplitude", "Trend",
+    "amplitude_trend", "limit_cycle", "steady_mean", "dominant_frequency", "rise_time",
 ]
 
 #: Final stretch of the record (s) the steady measurements use.
