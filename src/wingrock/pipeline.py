@@ -125,12 +125,13 @@ def read_table(path):
 def write_table(path, columns):
     """Write {column: 1-D array} as CSV with 12 significant digits (the data behind a figure)."""
     names = list(columns)
-    arrays = [np.asarray(columns[n], dtype=float) for n in names]
-    n = max(len(a) for a in arrays)
+    cells = [[f"{x:.12g}" if math.isfinite(x) else "" for x in np.asarray(columns[n], dtype=float).tolist()]
+             for n in names]
+    n = max(len(c) for c in cells)
+    rows = zip(*(c + [""] * (n - len(c)) for c in cells))
     with open(path, "w", encoding="utf-8") as fh:
         fh.write(",".join(names) + "\n")
-        for i in range(n):
-            fh.write(",".join(f"{a[i]:.12g}" if i < len(a) and np.isfinite(a[i]) else "" for a in arrays) + "\n")
+        fh.writelines(",".join(row) + "\n" for row in rows)
 
 
 def read_json(path: str | os.PathLike):

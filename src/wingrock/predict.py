@@ -10,6 +10,7 @@ coefficient of the full nonlinear model at the Hopf point (Kuznetsov's normal-fo
 from __future__ import annotations
 
 import math
+from functools import cached_property
 
 import sympy as sp
 
@@ -35,7 +36,11 @@ class Predictor:
                                          e.xreplace({s: sp.Symbol(s.name) for s in e.free_symbols}), "math")
                           for n, e in formulas.items()}
         self._coefficients = eom.named_functions(cubic)
-        self.linear = Linearisation(cubic)
+
+    @cached_property
+    def linear(self) -> Linearisation:
+        """The linearisation of the cubic model (built on first use: its Jacobian takes ~1 s)."""
+        return Linearisation(self.cubic)
 
     def coefficients(self, alpha0_deg: float) -> dict[str, float]:
         """Eq. 8 coefficients under their paper names at alpha0."""
