@@ -122,16 +122,34 @@ def read_table(path):
     return {name: np.atleast_1d(data[name]) for name in data.dtype.names}
 
 
+def _cells(values) -> list[str]:
+    """CSV cells of a column: numbers with 12 significant digits (non-finite ones empty), text as is."""
+    values = np.asarray(values)
+    if values.dtype.kind not in "US":
+        return [f"{x:.12g}" if math.isfinite(x) else "" for x in values.astype(float).tolist()]
+    bad = [v for v in values.tolist() if any(c in v for c in ',"\n')]
+    if bad:
+        raise ValueError(f"text cells may not hold commas, quotes or newlines: {bad[:3]}")
+    return values.tolist()
+
+
 def write_table(path, columns):
-    """Write {column: 1-D array} as CSV with 12 significant digits (the data behind a figure)."""
+    """Write {column: 1-D array} as CSV: numbers with 12 significant digits (the data behind a
+    figure), text columns (e.g. names) as they are."""
     names = list(columns)
-    cells = [[f"{x:.12g}" if math.isfinite(x) else "" for x in np.asarray(columns[n], dtype=float).tolist()]
-             for n in names]
+    cells = [_cells(columns[n]) for n in names]
     n = max(len(c) for c in cells)
     rows = zip(*(c + [""] * (n - len(c)) for c in cells))
     with open(path, "w", encoding="utf-8") as fh:
         fh.write(",".join(names) + "\n")
         fh.writelines(",".join(row) + "\n" for row in rows)
+
+
+def markdown_table(header, rows) -> list[str]:
+    """Lines of a Markdown table; cells are printed with ``str``."""
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(str(x) for x in r) + " |" for r in rows]
+    return out
 
 
 def read_json(path: str | os.PathLike):

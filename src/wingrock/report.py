@@ -12,7 +12,7 @@ decided by stated rules, never by hand:
 from __future__ import annotations
 
 from . import paper
-from .pipeline import angle_key
+from .pipeline import angle_key, markdown_table
 
 #: Tolerances of the quantitative verdicts.
 ONSET_TOL_DEG = 0.05          # onset angle against the paper's 29.23 deg
@@ -81,12 +81,6 @@ def statements(s: dict) -> list[tuple[str, str, str, str]]:
     return rows
 
 
-def _table(header, rows):
-    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    out += ["| " + " | ".join(str(x) for x in r) + " |" for r in rows]
-    return out
-
-
 def markdown(summaries: dict[str, dict], angles) -> str:
     """The replication report for the readings in ``summaries`` (first = the default reading)."""
     readings = list(summaries)
@@ -101,9 +95,9 @@ def markdown(summaries: dict[str, dict], angles) -> str:
            "(see `wingrock.report`).", ""]
     for r in readings:
         out += [f"## The paper's statements, reading {r}", ""]
-        out += _table(("statement", "paper", "ours", "verdict"), statements(summaries[r])) + [""]
+        out += markdown_table(("statement", "paper", "ours", "verdict"), statements(summaries[r])) + [""]
     out += ["## Onset angle three ways (deg)", ""]
-    out += _table(("reading", "paper", "root of mu (MTS)", "Dutch-roll eigenvalue", "Hopf point (AUTO)"),
+    out += markdown_table(("reading", "paper", "root of mu (MTS)", "Dutch-roll eigenvalue", "Hopf point (AUTO)"),
                   [(r, paper.ONSET_DEG, f"{s['onset_deg']['mts_mu']:.4f}", f"{s['onset_deg']['eigenvalue']:.4f}",
                     _fmt(s["onset_deg"].get("continuation"), ".4f")) for r, s in summaries.items()]) + [""]
     out += ["## Analytic against numerical (full model)", "",
@@ -122,7 +116,7 @@ def markdown(summaries: dict[str, dict], angles) -> str:
                          _fmt(_pct(e.get("lateral_freq")), "+.3f"), _fmt(e.get("theta_mean_abs"), "+.4f"),
                          _fmt(_pct(e.get("rise_time")), "+.1f"),
                          c["numerical_cubic"]["status"] + ("" if c["numerical_cubic"]["limit_cycle"] else ", no cycle")))
-    out += _table(("reading", "alpha0", "beta amp (sim)", "beta amp (analytic)", "amp err %", "freq err %",
+    out += markdown_table(("reading", "alpha0", "beta amp (sim)", "beta amp (analytic)", "amp err %", "freq err %",
                    "theta offset err (rad)", "rise time err %", "cubic model"), rows) + [""]
     out += ["## Independent checks of the theory", ""]
     rows = []
@@ -132,7 +126,7 @@ def markdown(summaries: dict[str, dict], angles) -> str:
                      f"{ch['mu_vs_eigenvalue']['max_abs_difference']:.4f}",
                      f"{ch['p1_vs_lyapunov']['p1_mts']:.4f}", f"{ch['p1_vs_lyapunov']['p1_lyapunov']:.4f}",
                      f"{100 * ch['p1_vs_lyapunov']['relative_difference']:+.1f}%"))
-    out += _table(("reading", "mu onset - eigenvalue onset (deg)", "max |mu - 2 Re(lambda_DR)| (1/s)",
+    out += markdown_table(("reading", "mu onset - eigenvalue onset (deg)", "max |mu - 2 Re(lambda_DR)| (1/s)",
                    "p1 (MTS) at Hopf", "p1 (Lyapunov, Kuznetsov)", "difference"), rows) + [""]
     out += ["## Where the asymptotic theory stays accurate (continuation)", ""]
     rows = []
@@ -142,9 +136,9 @@ def markdown(summaries: dict[str, dict], angles) -> str:
         rows.append((r, f"{cont['hopf_deg']:.4f}",
                      "none" if within is None else f"{within[0]:.2f} - {within[1]:.2f}",
                      "yes" if cont["stable_everywhere"] else "no"))
-    out += _table(("reading", "Hopf (deg)", f"analytic amplitude within {100 * summaries[readings[0]]['continuation']['tolerance']:.0f}% (deg)",
+    out += markdown_table(("reading", "Hopf (deg)", f"analytic amplitude within {100 * summaries[readings[0]]['continuation']['tolerance']:.0f}% (deg)",
                    "branch stable throughout"), rows) + [""]
     rows = [(r, k, _fmt(v["continuation_beta_amp"]), _fmt(v["simulation_beta_amp"]), _fmt(v["analytic_beta_amp"]))
             for r, s in summaries.items() for k, v in sorted(s["continuation"]["sweep"].items(), key=lambda kv: float(kv[0]))]
-    out += _table(("reading", "alpha0", "beta amp, continuation", "beta amp, simulation", "beta amp, analytic"), rows)
+    out += markdown_table(("reading", "alpha0", "beta amp, continuation", "beta amp, simulation", "beta amp, analytic"), rows)
     return "\n".join(out) + "\n"
