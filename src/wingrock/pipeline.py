@@ -16,7 +16,6 @@ import sys
 import tempfile
 from pathlib import Path
 
-import jsonschema
 import numpy as np
 import yaml
 
@@ -62,6 +61,8 @@ def check_config(config: dict, schema_path: str | os.PathLike, config_path: str 
     The message names the configuration file and line of the offending key (or says it came from
     ``--config`` on the command line), the key path and the value.
     """
+    import jsonschema  # here, not at the top: every job imports this module, only the Snakefile checks
+
     schema = yaml.safe_load(Path(schema_path).read_text(encoding="utf-8"))
     errors = sorted(jsonschema.Draft202012Validator(schema).iter_errors(config), key=lambda e: list(e.path))
     if not errors:
