@@ -75,6 +75,13 @@ def test_disk_cache_reused_and_invalidated(tmp_path):
         compile_rhs([x, v], [v, -k * x])
 
 
+def test_cache_key_tells_apart_adjacent_doubles_and_orders():
+    key = rhs.cache_key([x, v], [v, -0.1 * x], [])
+    assert key == rhs.cache_key([x, v], [v, -0.1 * x], [])
+    assert key != rhs.cache_key([x, v], [v, -np.nextafter(0.1, 1) * x], [])
+    assert key != rhs.cache_key([v, x], [-0.1 * x, v], [])
+
+
 def test_cache_hit_skips_code_generation(tmp_path, monkeypatch):
     first = compile_rhs([x, v], [v, -x - 0.2 * x**3], cache_dir=tmp_path)
     (path,) = tmp_path.glob("rhs_*.py")
