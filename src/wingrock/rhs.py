@@ -176,6 +176,7 @@ def _write_once(path: Path, text: str) -> None:
     it) never changes."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".tmp")
     try:
+        os.fchmod(fd, 0o644)  # mkstemp's 0600 would hide it from others sharing the cache folder
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
         os.link(tmp, path)
