@@ -5,6 +5,7 @@ and the other end-to-end tests (test aircraft, bad inputs) run in the same worki
 also check that the default aircraft's results survive them.
 """
 
+import importlib.util
 import shutil
 import subprocess
 import sys
@@ -88,3 +89,12 @@ def snapshot(directory):
     """{relative path: bytes} of every file under ``directory`` (to show that a run left them alone)."""
     directory = Path(directory)
     return {p.relative_to(directory): p.read_bytes() for p in sorted(directory.rglob("*")) if p.is_file()}
+
+
+@pytest.fixture(scope="session")
+def bench_rhs():
+    """benchmarks/bench_rhs.py as a module (its seeded cubic test field)."""
+    spec = importlib.util.spec_from_file_location("bench_rhs", REPO_ROOT / "benchmarks" / "bench_rhs.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module

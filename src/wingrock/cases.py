@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import analytic, eom, simulate
+from . import analytic, eom, rhs, signals, simulate
 from .aircraft import Aircraft
 
 #: Validity of the small-attitude models: a bank or pitch beyond 90 deg is outside them.
@@ -58,33 +58,35 @@ def initial_states(ac: Aircraft, alpha0_deg: float, attitude: dict) -> tuple[lis
 class Models:
     """Compiled right-hand sides of both models, with alpha0 (rad) as a run-time parameter."""
 
-    def __init__(self, ac: Aircraft, cubic: eom.CubicModel, compile_rhs=simulate.compile_rhs, cache_dir=None):
+    def __init__(self, ac: Aircraft, cubic: eom.CubicModel, cache_dir=None):
+        """``cache_dir``: the compile cache (default :func:`wingrock.rhs.default_cache_dir`)."""
+        cache_dir = cache_dir or rhs.default_cache_dir()
         self.aircraft = ac
-        self.full = compile_rhs(eom.Y, eom.as_floats(eom.full_model(ac)), (eom.a0,), cache_dir=cache_dir)
-        self.cubic = compile_rhs(eom.X, eom.as_floats(cubic.first_order()), (eom.a0,), cache_dir=cache_dir)
+        self.full = rhs.compile_rhs(eom.Y, eom.as_floats(eom.full_model(ac)), (eom.a0,), cache_dir=cache_dir)
+        self.cubic = rhs.compile_rhs(eom.X, eom.as_floats(cubic.first_order()), (eom.a0,), cache_dir=cache_dir)
 
 
-#: Envelope words of the summary for the kinds of :func:`wingrock.simulate.amplitude_trend`.
+#: Envelope words of the summary for the kinds of :func:`wingrock.signals.amplitude_trend`.
 ENVELOPES = {"growing": "grows"}
 
 
 def measure(t, beta, phi, theta, window: float) -> dict:
     """Steady amplitudes (half peak-to-peak over the final window), pitch mean, frequencies,
     the limit-cycle decision from the simulated envelope and the 95 % rise time of the roll."""
-    trend = simulate.amplitude_trend(t, phi, window)
+    trend = signals.amplitude_trend(t, phi, window)
     out = {"limit_cycle": trend.kind == "steady", "envelope": ENVELOPES.get(trend.kind, trend.kind),
            "envelope_growth_rate": trend.growth_rate,
-           "beta_amp": simulate.steady_amplitude(t, beta, window),
-           "phi_amp": simulate.steady_amplitude(t, phi, window),
-           "theta_amp": simulate.steady_amplitude(t, theta, window),
-           "theta_mean": simulate.steady_mean(t, theta, window)}
+           "beta_amp": signals.steady_amplitude(t, beta, window),
+           "phi_amp": signals.steady_amplitude(t, phi, window),
+           "theta_amp": signals.steady_amplitude(t, theta, window),
+           "theta_mean": signals.steady_mean(t, theta, window)}
     try:
-        out["lateral_freq"] = simulate.dominant_frequency(t, beta, window)
-        out["theta_freq"] = simulate.dominant_frequency(t, theta, window)
+        out["lateral_freq"] = signals.dominant_frequency(t, beta, window)
+        out["theta_freq"] = signals.dominant_frequency(t, theta, window)
         out["freq_ratio"] = out["theta_freq"] / out["lateral_freq"]
     except ValueError:  # no oscillation left to measure
         out["lateral_freq"] = out["theta_freq"] = out["freq_ratio"] = None
-    out["rise_time"] = simulate.rise_time(t, phi, 0.95, window) if out["limit_cycle"] else None
+    out["rise_time"] = signals.rise_time(t, phi, 0.95, window) if out["limit_cycle"] else None
     return out
 
 
@@ -92,12 +94,12 @@ def simulate_models(models: Models, alpha0_deg: float, attitude: dict, s: Settin
     """Integrate both models; returns {model: (Simulation, measurements)}."""
     y0, x0 = initial_states(models.aircraft, alpha0_deg, attitude)
     out = {}
-    for name, rhs, z0 in (("numerical", models.full, y0), ("numerical_cubic", models.cubic, x0)):
-        sim = simulate.simulate(rhs, z0, s.t_end, params=[math.radians(alpha0_deg)], rtol=s.rtol, atol=s.atol,
+    for name, field, z0 in (("numerical", models.full, y0), ("numerical_cubic", models.cubic, x0)):
+        sim = simulate.simulate(field, z0, s.t_end, params=[math.radians(alpha0_deg)], rtol=s.rtol, atol=s.atol,
                                 dt=s.dt, validity=VALIDITY)
         # wall times go to the log only: the summary must be byte-identical between builds
         result = {"status": sim.status, "message": sim.message, "t_stop": sim.t_stop,
-                  "initial_state": dict(zip(rhs.states, z0))}
+                  "initial_state": dict(zip(field.states, z0))}
         if sim.ok:
             result.update(measure(sim.t, sim["beta"], sim["phi"], sim["theta"], s.window))
         else:

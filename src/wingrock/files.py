@@ -1,5 +1,5 @@
-"""The one reader and writer of each file format the pipeline writes: JSON (summaries, parts) and CSV (tables,
-the data behind every figure). Both are deterministic, so two builds give the same bytes."""
+"""The one reader and writer of each file format the pipeline writes: JSON (summaries, parts), CSV (tables,
+the data behind every figure) and Markdown tables (reports). All are deterministic: two builds give the same bytes."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["write_json", "read_json", "write_table", "read_table"]
+__all__ = ["write_json", "read_json", "write_table", "read_table", "markdown_table"]
 
 
 def write_json(data, path: str | os.PathLike) -> None:
@@ -49,17 +49,36 @@ def read_table(path):
     return {name: np.atleast_1d(data[name]) for name in data.dtype.names}
 
 
+def _cells(values, exact: bool) -> list[str]:
+    """CSV cells of a column: numbers with 12 significant digits, or with ``exact`` the shortest text that
+    reads back to the same double (non-finite ones empty); text as it is."""
+    values = np.asarray(values)
+    if values.dtype.kind in "US":
+        bad = [v for v in values.tolist() if any(c in v for c in ',"\n')]
+        if bad:
+            raise ValueError(f"text cells may not hold commas, quotes or newlines: {bad[:3]}")
+        return values.tolist()
+    number = repr if exact else (lambda x: f"{x:.12g}")
+    return [number(x) if math.isfinite(x) else "" for x in values.astype(float).tolist()]
+
+
 def write_table(path, columns, exact: bool = False):
-    """Write {column: 1-D array} as CSV: 12 significant digits (the data behind a figure), or with
-    ``exact`` the shortest text that reads back to the same double. Missing and non-finite cells are empty."""
+    """Write {column: 1-D array} as CSV: numbers with 12 significant digits (the data behind a figure), or
+    ``exact``ly; text columns (e.g. names) as they are. Missing and non-finite cells are empty."""
     names = list(columns)
-    arrays = [np.asarray(columns[n], dtype=float) for n in names]
-    n = max(len(a) for a in arrays)
-    cell = (lambda x: repr(float(x))) if exact else (lambda x: f"{x:.12g}")
+    cells = [_cells(columns[n], exact) for n in names]
+    n = max(len(c) for c in cells)
+    rows = zip(*(c + [""] * (n - len(c)) for c in cells))
     with open(path, "w", encoding="utf-8") as fh:
         fh.write(",".join(names) + "\n")
-        for i in range(n):
-            fh.write(",".join(cell(a[i]) if i < len(a) and np.isfinite(a[i]) else "" for a in arrays) + "\n")
+        fh.writelines(",".join(row) + "\n" for row in rows)
+
+
+def markdown_table(header, rows) -> list[str]:
+    """Lines of a Markdown table; cells are printed with ``str``."""
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(str(x) for x in r) + " |" for r in rows]
+    return out
 
 
 def read_json(path: str | os.PathLike):

@@ -12,6 +12,7 @@ decided by stated rules, never by hand:
 
 from __future__ import annotations
 
+from .files import markdown_table
 from .pipeline import angle_key
 
 #: Tolerances of the quantitative verdicts.
@@ -96,12 +97,6 @@ def _limit_cycle_rows(key, lco):
     return rows
 
 
-def _table(header, rows):
-    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    out += ["| " + " | ".join(str(x) for x in r) + " |" for r in rows]
-    return out
-
-
 def _angles_sentence(s):
     a = s["angles"]
     how = lambda k: a["source"][k]  # noqa: E731
@@ -126,16 +121,16 @@ def markdown(summaries: dict[str, dict], source: str, name: str) -> str:
               f"{100 * OFFSET_TOL:.0f}%; extreme of the third mode within {100 * THIRD_MODE_TOL:.0f}% "
               "(see `wingrock.report`)." if stated else "The data file states no results to compare with."), ""]
     out += ["## Regime", ""]
-    out += _table(("reading", "regime", "statement"),
+    out += markdown_table(("reading", "regime", "statement"),
                   [(r, s["regime"], " ".join(s["statements"])) for r, s in summaries.items()]) + [""]
     out += [f"- reading {r}: {_angles_sentence(s)}" for r, s in summaries.items()] + [""]
     if stated:
         for r in readings:
             out += [f"## The stated results, reading {r}", ""]
-            out += _table(("statement", "stated", "ours", "verdict"), statements(summaries[r])) + [""]
+            out += markdown_table(("statement", "stated", "ours", "verdict"), statements(summaries[r])) + [""]
     out += ["## Onset angle three ways (deg)", ""]
     head = ("reading", *(("stated",) if stated else ()), "root of mu (MTS)", "Dutch-roll eigenvalue", "Hopf point (AUTO)")
-    out += _table(head, [(r, *((s.get("stated", {}).get("onset_deg", "n/a"),) if stated else ()),
+    out += markdown_table(head, [(r, *((s.get("stated", {}).get("onset_deg", "n/a"),) if stated else ()),
                           _fmt(s["onset_deg"]["mts_mu"], ".4f"), _fmt(s["onset_deg"]["eigenvalue"], ".4f"),
                           _fmt(s["onset_deg"].get("continuation"), ".4f")) for r, s in summaries.items()]) + [""]
     out += ["## Analytic against numerical (full model)", "",
@@ -159,7 +154,7 @@ def markdown(summaries: dict[str, dict], source: str, name: str) -> str:
                          _fmt(_pct(e.get("lateral_freq")), "+.3f"), _fmt(e.get("theta_mean_abs"), "+.4f"),
                          _fmt(_pct(e.get("rise_time")), "+.1f"),
                          c["numerical_cubic"]["status"] + ("" if c["numerical_cubic"]["limit_cycle"] else ", no cycle")))
-    out += _table(("reading", "alpha0", "beta amp (sim)", "beta amp (analytic)", "beta amp (5th order)", "amp err %", "freq err %",
+    out += markdown_table(("reading", "alpha0", "beta amp (sim)", "beta amp (analytic)", "beta amp (5th order)", "amp err %", "freq err %",
                    "theta offset err (rad)", "rise time err %", "cubic model"), rows) + [""]
     out += ["## Independent checks of the theory", ""]
     rows = []
@@ -168,7 +163,7 @@ def markdown(summaries: dict[str, dict], source: str, name: str) -> str:
         rows.append((r, _fmt(mu.get("onset_difference_deg"), "+.4f"), _fmt(mu.get("max_abs_difference"), ".4f"),
                      *((f"{p1['p1_mts']:.4f}", f"{p1['p1_lyapunov']:.4f}", f"{100 * p1['relative_difference']:+.1f}%")
                        if p1 else ("n/a (no Hopf point)",) * 3)))
-    out += _table(("reading", "mu onset - eigenvalue onset (deg)", "max |mu - 2 Re(lambda_DR)| (1/s)",
+    out += markdown_table(("reading", "mu onset - eigenvalue onset (deg)", "max |mu - 2 Re(lambda_DR)| (1/s)",
                    "p1 (MTS) at Hopf", "p1 (Lyapunov, Kuznetsov)", "difference"), rows) + [""]
     out += ["## Where the asymptotic theory stays accurate (continuation)", "",
             "The analytic amplitude sqrt(-mu/(2 p1)) against the continued branch of the full model, on the side "
@@ -179,14 +174,14 @@ def markdown(summaries: dict[str, dict], source: str, name: str) -> str:
         within = cont["analytic_within_tolerance_deg"]
         rows.append((r, _fmt(cont["hopf_deg"], ".4f"), cont["branch"], _fmt(cont.get("fold_deg"), ".3f"),
                      "none" if within is None else f"{within[0]:.2f} - {within[1]:.2f}"))
-    out += _table(("reading", "Hopf (deg)", "continued orbits", "fold (deg)",
+    out += markdown_table(("reading", "Hopf (deg)", "continued orbits", "fold (deg)",
                    f"analytic amplitude within {100 * summaries[readings[0]]['continuation']['tolerance']:.0f}% (deg)"),
                   rows) + [""]
     rows = [(r, k, _fmt(v["continuation_beta_amp"]), _fmt(v["simulation_beta_amp"]), v["simulation_status"],
              _fmt(v["analytic_beta_amp"]))
             for r, s in summaries.items() for k, v in sorted(s["continuation"]["sweep"].items(), key=lambda kv: float(kv[0]))]
     if rows:
-        out += _table(("reading", "alpha0", "beta amp, continuation", "beta amp, simulation", "simulation",
+        out += markdown_table(("reading", "alpha0", "beta amp, continuation", "beta amp, simulation", "simulation",
                        "beta amp, analytic"), rows)
     out += [""] + _theory_section(summaries)
     return "\n".join(out) + "\n"
@@ -210,7 +205,7 @@ def _theory_section(summaries):
         rows.append((r, _fmt(p1["paper_mts"], ".5f"), _fmt(p1["exact"], ".7f"), _fmt(p1["lyapunov"], ".7f"),
                      *(_fmt(budget.get(k), "+.2f") for k in ("pitch_damping", "eigenvector", "adjoint",
                                                               "hopf_frequency"))))
-    out += _table(("reading", "p1 paper (MTS)", "p1 exact third order", "p1 Lyapunov", "pitch damping %",
+    out += markdown_table(("reading", "p1 paper (MTS)", "p1 exact third order", "p1 Lyapunov", "pitch damping %",
                    "eigenvector %", "adjoint %", "Hopf frequency %"), rows) + [""]
     out += ["Where each theory's beta amplitude stays within 1% and 5% of the continued branch (deg); the "
             "per-point values are in `continuation/<reading>/orders.csv`.", ""]
@@ -220,4 +215,4 @@ def _theory_section(summaries):
             ranges = s["theory"][key]
             rows.append((r, label, *("none" if ranges[t] is None else f"{ranges[t][0]:.2f} - {ranges[t][1]:.2f}"
                                      for t in ("within_1pct_deg", "within_5pct_deg"))))
-    return out + _table(("reading", "theory", "within 1%", "within 5%"), rows)
+    return out + markdown_table(("reading", "theory", "within 1%", "within 5%"), rows)
