@@ -92,7 +92,8 @@ def test_subcritical_branch_is_unstable_and_below_the_onset(builds):
     s = _summary(builds, "subcritical_fighter")
     onset = s["onset_deg"]["eigenvalue"]
     cont = s["continuation"]
-    assert cont["branch"] == "unstable" and cont["range_deg"][1] <= onset + 1e-6
+    # the unstable branch leaves the Hopf point towards smaller alpha0 (its part past the fold may come back)
+    assert cont["branch"] == "unstable" and cont["range_deg"][0] < onset - 1.0
     assert s["cases"]["31.0"]["p1"] > 0
     above = s["cases"][f"{s['angles']['limit_cycle_deg']:.1f}"]
     assert above["analytic_time_history"]["envelope"] == "diverges"
@@ -100,16 +101,19 @@ def test_subcritical_branch_is_unstable_and_below_the_onset(builds):
     table = np.genfromtxt(builds["subcritical_fighter"] / "continuation" / "R1" / "comparison.csv", delimiter=",",
                           names=True)
     assert np.all(np.diff(table["alpha0_deg"]) > 0) and np.all(table["alpha0_deg"] <= onset + 1e-6)
-    assert cont["fold_deg"] is None or cont["fold_deg"] <= table["alpha0_deg"][0] + 1e-9
+    assert cont["fold_deg"] == pytest.approx(table["alpha0_deg"][0], abs=1e-9)
 
 
 @pytest.mark.parametrize("name", AIRCRAFT)
 def test_no_paper_value_and_every_figure(builds, name):
-    """A file without [stated] gets no 'paper' column, value or legend; every figure is drawn."""
+    """A file without [stated] gets no stated-results table, no 'paper'/'stated' column and none of the paper's
+    values (its theory is still named as the paper's); every figure is drawn."""
     root = builds[name]
     report = (root / "report" / "replication.md").read_text()
-    assert not re.search(r"\bpaper\b", report, re.IGNORECASE)
-    assert "29.23" not in report and "stated" not in _summary(builds, name)
+    assert "## The stated results" not in report and "| statement | stated |" not in report
+    assert "| reading | root of mu (MTS) | Dutch-roll eigenvalue | Hopf point (AUTO) |" in report
+    assert not re.search(r"\| (paper|stated) \|", report)
+    assert "29.23 " not in report and "stated" not in _summary(builds, name)
     assert f"`tests/data/{name}.txt`" in report
     for fig in FIGURES:
         assert (root / "figures" / f"{fig}.png").stat().st_size > 0
