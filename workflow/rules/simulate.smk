@@ -1,12 +1,28 @@
 # Sec. III.C and IV: simulations of the full and the cubic model, and the analytic solution, one job per angle.
 
 
+rule compile_integrator:
+    """numba compiles the DOP853 port once into its on-disk cache (src/wingrock/__pycache__), while the
+    equations are derived, instead of in the first simulate_case jobs that start side by side."""
+    input:
+        code=source_files("workflow/scripts/compile_integrator.py"),
+    output:
+        touch("results/shared/dop853.compiled"),
+    log:
+        "results/shared/logs/compile_integrator.log",
+    benchmark:
+        "results/shared/benchmarks/compile_integrator.tsv"
+    script:
+        "../scripts/compile_integrator.py"
+
+
 rule simulate_case:
     input:
         code=source_files("workflow/scripts/simulate_case.py"),
         aircraft=rules.parse_appendix.output.json,
         coefficients=rules.derive_eom.output.json,
         amplitude_equations=rules.derive_mts.output.json,
+        integrator=rules.compile_integrator.output,
     output:
         json=f"{RES}/simulations/{{reading}}/{{alpha0}}.json",
         csv=f"{RES}/simulations/{{reading}}/{{alpha0}}.csv",
@@ -24,6 +40,7 @@ rule benchmark_simulation:
     input:
         code=source_files("workflow/scripts/benchmark_simulation.py"),
         aircraft=rules.parse_appendix.output.json,
+        integrator=rules.compile_integrator.output,
     output:
         json=f"{RES}/benchmarks/simulation/{{reading}}_{{alpha0}}.json",
     params:
