@@ -206,20 +206,25 @@ def fig5(histories, t_max=300.0, step=0.1):
     return fig, table
 
 
-def fig6(history, angle, t_max=40.0, step=0.01):
-    """Fig. 6: response at the limit-cycle angle ``angle`` (a label, "31.0"), analytic over numerical."""
+def fig6(history, angle, t_max=40.0, step=0.01, fifth_order=None):
+    """Fig. 6: response at the limit-cycle angle ``angle`` (a label, "31.0"), analytic over numerical, and
+    beyond the paper the fifth-order history (``fifth_order``: its table, t and <state>_fifth_order)."""
     h = _window_rows(history, t_max, step)
     fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7.0, 6.0))
     table = {"t": h["t"]}
+    f5 = None if fifth_order is None else _window_rows(fifth_order, t_max, step)
     for ax, (state, label) in zip(axes, _STATES):
         ax.plot(h["t"], h[f"{state}_full"], color="k", lw=0.8, label="numerical (full model)")
         ax.plot(h["t"], h[f"{state}_cubic"], color="C0", lw=0.6, ls=":", label="numerical (Eq. 8)")
-        ax.plot(h["t"], h[f"{state}_analytic"], color="C3", lw=0.8, ls="--", label="analytic")
+        ax.plot(h["t"], h[f"{state}_analytic"], color="C3", lw=0.8, ls="--", label="analytic (paper)")
+        if f5 is not None:
+            ax.plot(f5["t"], f5[f"{state}_fifth_order"], color="C2", lw=0.6, ls="-.", label="fifth order")
+            table[f"{state}_fifth_order"] = f5[f"{state}_fifth_order"]
         _keep_in_view(ax, h[f"{state}_full"], h[f"{state}_analytic"])
         ax.set_ylabel(label)
         for tag in ("full", "cubic", "analytic"):
             table[f"{state}_{tag}"] = h[f"{state}_{tag}"]
-    axes[0].legend(loc="upper right", fontsize=7, ncol=3)
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside lower center", fontsize=7, ncol=4)
     axes[-1].set_xlabel("t (s)")
     fig.suptitle(rf"Fig. 6: response at $\alpha_0$ = {angle} deg")
     return fig, table

@@ -21,7 +21,7 @@ from .aircraft import Aircraft
 from .linear import dutch_roll
 from .predict import Predictor
 
-__all__ = ["ORDERS", "TOLERANCES", "AircraftNormalForm", "longest_run", "order_amplitudes", "theory_summary"]
+__all__ = ["ORDERS", "TOLERANCES", "AircraftNormalForm", "history", "longest_run", "order_amplitudes", "theory_summary"]
 
 #: Orders of the theory summarised by :func:`theory_summary` (the paper's MTS is "paper").
 ORDERS = {"third_order": 3, "fifth_order": 5}
@@ -77,6 +77,34 @@ class AircraftNormalForm:
         """Predicted beta amplitude over an array of alpha0 (nan where no stable cycle)."""
         out = [self.steady(a)["beta_amp"] for a in np.atleast_1d(alpha0_deg)]
         return np.array([np.nan if b is None else b for b in out])
+
+
+def history(nf: normal_form.NormalForm, beta0: float, betadot0: float, t, index: int) -> np.ndarray:
+    """States (n, len(t)) on the invariant manifold of the Dutch-roll pair from the initial sideslip and its
+    rate: the amplitude equation (Eq. 4 of :mod:`wingrock.normal_form`, to ``nf.order``) integrated for A(t),
+    its phase psi(t) = psi0 + int omega(A) dt, and every state from the harmonics of W at A(t). The other
+    modes' transients (pitch A2, the slow roll mode C) decay and are left out. ``index``: the state beta."""
+    from scipy.integrate import solve_ivp
+
+    t = np.asarray(t, dtype=float)
+    A0 = math.hypot(beta0, betadot0 / nf.omega)  # the linear amplitude of beta, as the paper's A1(0)
+    radial = nf.radial
+
+    def rate(_, A):
+        return [nf.mu / 2 * A[0] + sum(c * A[0] ** (2 * k + 1) for k, c in enumerate(radial, 1))]
+
+    sol = solve_ivp(rate, (t[0], t[-1]), [A0], method="DOP853", t_eval=t, rtol=1e-10, atol=1e-12)
+    A = np.full(t.size, np.nan)
+    A[: sol.t.size] = sol.y[0]  # nan after a blow-up of the truncated equation
+    omega = np.array([nf.frequency(a) for a in A])
+    psi = np.concatenate([[0.0], np.cumsum(0.5 * (omega[1:] + omega[:-1]) * np.diff(t))])
+    # beta = 2 |X_b1| cos(psi + arg X_b1) + ... ; choose psi(0) so that beta(0), beta'(0) are met at first order
+    psi += math.atan2(-betadot0 / nf.omega, beta0) - np.angle(nf.harmonics(A0)[index, 1])
+    out = np.full((nf.W.shape[0], t.size), np.nan)
+    for i in np.flatnonzero(np.isfinite(A)):
+        X = nf.harmonics(A[i])
+        out[:, i] = X[:, 0].real + 2 * (X[:, 1:] @ np.exp(1j * psi[i] * np.arange(1, nf.order + 1))).real
+    return out
 
 
 def longest_run(alpha_deg, ok) -> list[float] | None:

@@ -48,8 +48,9 @@ FIGURE_NOTEBOOKS = {
     "fig4": {"inputs": {"parameters_csv": f"{ANALYSIS}/parameters.csv", "analysis_json": f"{ANALYSIS}/summary.json"}},
     "fig5": {"inputs": {"histories": lambda w: [history(k)(w) for k in ("stable_deg", "unstable_deg")]},
              "caption": lambda w: [angle_key(angles(R)[k]) for k in ("stable_deg", "unstable_deg")]},
-    **{name: {"inputs": {"history": history("limit_cycle_deg")},
-              "caption": lambda w: [angle_key(angles(R)["limit_cycle_deg"])]} for name in ("fig6", "fig7")},
+    **{name: {"inputs": {"history": history("limit_cycle_deg"), **extra},
+              "caption": lambda w: [angle_key(angles(R)["limit_cycle_deg"])]}
+       for name, extra in (("fig6", {"fifth_order_csv": f"{CONTINUATION}/history_fifth_order.csv"}), ("fig7", {}))},
     "fig_bifurcation": {"inputs": {"branch_csv": f"{CONTINUATION}/branch.csv",
                                    "comparison_csv": f"{CONTINUATION}/comparison.csv",
                                    "comparison_json": f"{CONTINUATION}/comparison.json",

@@ -54,8 +54,10 @@ rule analyse_theory:
     output:
         csv=f"{RES}/continuation/{{reading}}/orders.csv",
         summary=f"{RES}/continuation/{{reading}}/theory.json",
+        history=f"{RES}/continuation/{{reading}}/history_fifth_order.csv",
     params:
         points=config["theory"]["branch_points"],
+        simulation=config["simulation"],
     log:
         f"{RES}/logs/analyse_theory/{{reading}}.log",
     benchmark:

@@ -1,11 +1,15 @@
 """Rule analyse_theory: the paper's MTS, the exact third order and the fifth order against the continued
-branch (orders.csv, one column per order), p1 at the Hopf point three ways, the paper's error budget, and the
-fifth-order prediction at every simulated angle (summary part)."""
+branch (orders.csv, one column per order), p1 at the Hopf point three ways, the paper's error budget, the
+fifth-order prediction at every simulated angle (summary part) and its time history at the limit-cycle angle."""
 import numpy as np
 
-from wingrock import aircraft, eom, theory
+from wingrock import aircraft, cases, eom, simulate, theory
 from wingrock.files import read_json, read_table, write_json, write_table
 from wingrock.pipeline import angle_key, log, run_step
+
+
+#: Length of the stored fifth-order history (s): what Fig. 6 shows, with margin.
+HISTORY_S = 60.0
 
 
 def main(sm):
@@ -28,9 +32,18 @@ def main(sm):
                                     **{f"beta_amp_{k}": v for k, v in amplitudes.items()},
                                     **{f"relative_error_{k}": v / reference - 1 for k, v in amplitudes.items()}})
     fifth = theory.AircraftNormalForm(ac, theory.ORDERS["fifth_order"])
-    cases = {angle_key(x): {"analytic_fifth_order": fifth.steady(x)}
-             for x in read_json(sm.input.analysis)["angles"]["cases_deg"]}
-    write_json({"theory": summary, "cases": cases}, sm.output.summary)
+    placed = read_json(sm.input.analysis)["angles"]
+    write_json({"theory": summary, "cases": {angle_key(x): {"analytic_fifth_order": fifth.steady(x)}
+                                             for x in placed["cases_deg"]}}, sm.output.summary)
+    # the fifth-order history at the limit-cycle angle (Fig. 6), from the simulations' initial state
+    alpha0, sim = placed["limit_cycle_deg"], sm.params.simulation
+    _, x0 = cases.initial_states(ac, alpha0, cases.initial_attitude(sim["initial_attitude"], ac.stated))
+    t = simulate.output_grid(min(sim["t_end_s"], HISTORY_S), sim["dt_s"])
+    nf = fifth.normal_form(alpha0)
+    states = (np.full((len(eom.Y), t.size), np.nan) if nf is None
+              else theory.history(nf, x0[0], x0[3], t, eom.Y.index(eom.beta)))
+    write_table(sm.output.history, {"t": t, **{f"{s}_fifth_order": states[eom.Y.index(getattr(eom, s))]
+                                               for s in ("beta", "phi", "theta")}})
 
 
 run_step(main, snakemake)  # noqa: F821 - injected by Snakemake
