@@ -2,14 +2,16 @@
 
 Each is the paper's aircraft with one term changed (see the file headers): supercritical with its onset moved
 to 32.6 deg, subcritical (p1 > 0), and stable throughout (no onset). They run with a small configuration
-(one reading, 100 s simulations, a coarse alpha0 grid, no sweep) in the working directory of the session's
-default build, which must come out of it untouched. Each build takes 40-60 s on two cores: the cost of
-checking a regime end to end (numba compiles per job, the AUTO run, seven notebook kernels).
+(one reading, 100 s simulations, a coarse alpha0 grid, no sweep, the orders of the theory at 8 branch points),
+side by side: one in the working directory of the session's default build, which must come out of it
+untouched, the others in their own. Each build costs about 35 s of CPU (seven notebook kernels, the AUTO run,
+the equations of motion): the price of checking a regime end to end.
 """
 
 import json
 import math
 import re
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -20,22 +22,23 @@ from wingrock import aircraft, regime
 #: The small configuration of the test builds (merged over config/config.yaml).
 SMALL = {"readings": ["R1"], "reading": "R1", "alpha0_grid": {"points": 41},
          "simulation": {"t_end_s": 100.0, "window_s": 20.0},
-         "continuation": {"sweep_deg": []}}
+         "continuation": {"sweep_deg": []}, "theory": {"branch_points": 8}}
 #: test aircraft -> its regime (each file's header says which term was changed to get it).
 AIRCRAFT = {"supercritical_fighter": "supercritical", "subcritical_fighter": "subcritical",
             "stable_fighter": "no_onset"}
 
 
 @pytest.fixture(scope="module")
-def builds(pipeline):
-    """Build every test aircraft after the default one; {name: (workdir, results folder)}."""
+def builds(pipeline, fresh_dir):
+    """Build every test aircraft after the default one, side by side; {name: its results folder}. The first
+    runs in the default build's working directory, whose results must come out untouched."""
     before = snapshot(pipeline / DEFAULT)
-    out = {}
-    for name in AIRCRAFT:
-        run_snakemake(pipeline, [], config_overrides={**SMALL, "aircraft": f"tests/data/{name}.txt"})
-        out[name] = pipeline / "results" / name
+    workdirs = {name: pipeline if i == 0 else fresh_dir(f"aircraft_{name}") for i, name in enumerate(AIRCRAFT)}
+    with ThreadPoolExecutor(max_workers=len(AIRCRAFT)) as pool:
+        list(pool.map(lambda name: run_snakemake(workdirs[name], [], config_overrides={
+            **SMALL, "aircraft": f"tests/data/{name}.txt"}), AIRCRAFT))
     assert snapshot(pipeline / DEFAULT) == before, "a test aircraft's build changed the default aircraft's results"
-    return out
+    return {name: workdirs[name] / "results" / name for name in AIRCRAFT}
 
 
 def _summary(builds, name):
