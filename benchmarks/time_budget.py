@@ -2,7 +2,7 @@
 
     python benchmarks/time_budget.py results [--out results/time_budget]
 
-Reads every ``<results>/benchmarks/**/*.tsv``; the rule is the file's first folder below
+Reads every ``benchmarks/**/*.tsv`` below ``<results>``; the rule is the file's first folder below
 ``benchmarks/`` (``simulate_case/R1_31.0.tsv``) or, for a file directly there, its name
 (``derive_mts.tsv``). Writes ``<out>.md`` and ``<out>.csv`` (and prints the Markdown): per rule
 the number of benchmark files (jobs), the total wall and CPU seconds over their rows (columns
@@ -31,10 +31,11 @@ def _number(text: str) -> float:
 
 
 def read_benchmarks(results: Path) -> dict[str, list[list[dict[str, float]]]]:
-    """{rule: per benchmark file (job), its rows as {column of MEASURED: value}}."""
-    root = Path(results) / "benchmarks"
+    """{rule: per benchmark file (job), its rows as {column of MEASURED: value}}, from every ``benchmarks/``
+    folder below ``results`` (results/<aircraft>/benchmarks/, results/shared/benchmarks/, ...)."""
     runs: dict[str, list[list[dict[str, float]]]] = {}
-    for path in sorted(root.rglob("*.tsv")):
+    roots = sorted(p for p in Path(results).rglob("benchmarks") if p.is_dir())
+    for root, path in ((root, path) for root in roots for path in sorted(root.rglob("*.tsv"))):
         parts = path.relative_to(root).parts
         rule = parts[0] if len(parts) > 1 else path.stem
         with open(path, encoding="utf-8", newline="") as fh:
