@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from conftest import DEFAULT, FIGURES, REPO_ROOT, run_snakemake, snapshot
 
-from wingrock import aircraft, regime
+from wingrock import aircraft, angles, regime
 
 #: The small configuration of the test builds (merged over config/config.yaml).
 SMALL = {"readings": ["R1"], "reading": "R1", "alpha0_grid": {"points": 41},
@@ -168,3 +168,39 @@ def test_crossings_are_refined_roots():
     roots = [k * 180 / 20 for k in range(3, 5)]  # sin(20 x) = 0 at x = k pi / 20 rad: 27 and 36 deg
     assert [c["direction"] for c in found] == ["down", "up"]
     assert [c["alpha0_deg"] for c in found] == pytest.approx(roots, abs=1e-8)
+
+
+AUTO = {"figure_angles": dict.fromkeys(("stable_deg", "unstable_deg", "limit_cycle_deg"), "auto"), "cases_deg": [],
+        "continuation": {"sweep_deg": "auto", "orbit_range_deg": "auto"}}
+
+
+def test_auto_angles_give_the_papers_own_angles_for_its_onset():
+    """The placement rule of wingrock.angles, from the paper's computed onsets (R1, R2), lands on the angles the
+    paper chose (29.1, 29.4, 31 deg) and on the sweep and orbit range the earlier configuration listed."""
+    for onset in (29.2372732595, 29.2590452985):
+        placed = angles.place(AUTO, {}, {"onset_deg": onset, "supercritical": True}, (20, 40))
+        assert (placed["stable_deg"], placed["unstable_deg"], placed["limit_cycle_deg"]) == (29.1, 29.4, 31.0)
+        assert placed["sweep_deg"] == [29.5, 30.0, 31.0, 32.0, 33.0, 34.0, 35.0, 36.0]
+        assert placed["orbit_range_deg"] == [29.2, 36.5]
+
+
+def test_auto_angles_sides_mirror_and_limits():
+    # each figure angle stays on its side of the onset after rounding, and inside the validity range
+    for onset in (25.05, 25.149, 25.25, 39.9):
+        p = angles.place(AUTO, {}, {"onset_deg": onset, "supercritical": True}, (20, 40))
+        assert p["stable_deg"] < onset < p["unstable_deg"] <= 40 and p["limit_cycle_deg"] <= 40
+        assert all(onset < a <= 40 for a in p["sweep_deg"])
+    sub = angles.place(AUTO, {}, {"onset_deg": 29.2373, "supercritical": False}, (20, 40))
+    assert sub["sweep_deg"] == [23.0, 24.0, 25.0, 26.0, 27.0, 28.0, 29.0] and sub["orbit_range_deg"] == [22.0, 29.3]
+    none = angles.place(AUTO, {}, {"onset_deg": None, "supercritical": None}, (20, 40))
+    assert (none["stable_deg"], none["unstable_deg"], none["limit_cycle_deg"]) == (25.0, 35.0, 30.0)
+    assert none["sweep_deg"] == [] and none["orbit_range_deg"] is None
+
+
+def test_stated_angles_win_and_fall_back_to_auto():
+    cfg = {**AUTO, "figure_angles": {"stable_deg": "stated", "unstable_deg": "stated", "limit_cycle_deg": 33.3},
+           "cases_deg": [25.0]}
+    p = angles.place(cfg, {"stable_deg": 28.0}, {"onset_deg": 29.2373, "supercritical": True}, (20, 40))
+    assert (p["stable_deg"], p["unstable_deg"], p["limit_cycle_deg"]) == (28.0, 29.4, 33.3)
+    assert p["source"] == {"stable_deg": "stated", "unstable_deg": "auto", "limit_cycle_deg": "config"}
+    assert p["cases_deg"] == [25.0, 28.0, 29.4, 33.3]

@@ -18,7 +18,7 @@ from . import analytic, bifurcation, eom, mts
 from .aircraft import Aircraft
 from .linear import Linearisation, first_crossing
 
-#: Columns of results/analysis/<reading>/parameters.csv after alpha0_deg.
+#: Columns of results/<aircraft>/analysis/<reading>/parameters.csv after alpha0_deg.
 COLUMNS = ("mu", "p1", "p2", "p3", "p4", "p5", "nu", "q1", "q2", "q3", "q4", "q5", "omega1", "Omega",
            "omega2", "u1", "vartheta", "c2", "m0", "m1", "m2")
 
