@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from conftest import DEFAULT, FIGURES, REPO_ROOT, run_snakemake, snapshot
 
-from wingrock import aircraft, angles, regime
+from wingrock import aircraft, angles, eom, predict, regime
 
 #: The small configuration of the test builds (merged over config/config.yaml).
 SMALL = {"readings": ["R1"], "reading": "R1", "alpha0_grid": {"points": 41},
@@ -204,3 +204,19 @@ def test_stated_angles_win_and_fall_back_to_auto():
     assert (p["stable_deg"], p["unstable_deg"], p["limit_cycle_deg"]) == (28.0, 29.4, 33.3)
     assert p["source"] == {"stable_deg": "stated", "unstable_deg": "auto", "limit_cycle_deg": "config"}
     assert p["cases_deg"] == [25.0, 28.0, 29.4, 33.3]
+
+
+def test_no_dutch_roll_where_omega1_squared_is_negative():
+    """tests/data/no_dutch_roll_fighter.txt (weathercock-unstable, C_n beta < 0) has omega1^2 < 0 at low alpha0:
+    there the theory has no parameters (None, not a math error), omega1 is nan in the coefficient tables, and
+    the regime says where. (The pipeline builds it end to end as well; that build is left out of the suite, whose
+    three aircraft above already run every rule.)"""
+    ac = aircraft.parse(REPO_ROOT / "tests" / "data" / "no_dutch_roll_fighter.txt")
+    cubic = eom.derive_cubic(ac)
+    P = predict.Predictor(ac, cubic)
+    assert P.parameters_or_none(20.0) is None and P.parameters_or_none(35.0)["omega1"] > 0
+    assert math.isnan(eom.named_functions(cubic)["omega1"](math.radians(20.0)))
+    grid = np.linspace(20, 40, 41)
+    real = [math.nan if P.parameters_or_none(a) is None else P.linear.dutch_roll(a).real for a in grid]
+    found = regime.classify(grid, real, [], [], None, (20, 40))
+    assert found["regime"] == "no_dutch_roll" and found["no_dutch_roll_deg"][0][0] == 20.0

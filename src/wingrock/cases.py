@@ -136,6 +136,9 @@ def third_mode(t, C_numerical, C_analytic, t_max: float = 10.0) -> dict:
     out = {}
     for tag, C in (("numerical", C_numerical), ("analytic", C_analytic)):
         keep = (t <= t_max) & np.isfinite(C)
+        if not keep.any():  # e.g. the simulation left the validity region within half a period
+            out[tag] = None
+            continue
         i = int(np.argmax(np.abs(C[keep])))
         out[tag] = {"extreme": float(C[keep][i]), "t": float(t[keep][i])}
     return out

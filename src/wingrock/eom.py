@@ -281,12 +281,18 @@ def coefficient_names() -> list[str]:
 
 
 def named_functions(cubic: CubicModel):
-    """{paper name: f(alpha0 in rad)} for omega1, Omega and every named coefficient."""
+    """{paper name: f(alpha0 in rad)} for omega1, Omega (nan where their square is negative) and every named
+    coefficient."""
     named = cubic.named()
     out = {n: sp.lambdify(a0, e, "math") for n, e in named.items() if "^2" not in n}
-    out["omega1"] = sp.lambdify(a0, sp.sqrt(named["omega1^2"]), "math")
-    out["Omega"] = sp.lambdify(a0, sp.sqrt(named["Omega^2"]), "math")
+    for name, square in (("omega1", "omega1^2"), ("Omega", "Omega^2")):
+        out[name] = _root(sp.lambdify(a0, named[square], "math"))
     return out
+
+
+def _root(square):
+    """sqrt of a frequency squared, nan where it is negative (no oscillation there)."""
+    return lambda a: math.sqrt(x) if (x := square(a)) >= 0 else math.nan
 
 
 def markdown(cubic: CubicModel, reading: str, angles_deg) -> str:

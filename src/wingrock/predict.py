@@ -56,11 +56,12 @@ class Predictor:
         return out
 
     def parameters_or_none(self, alpha0_deg: float) -> dict[str, float] | None:
-        """:meth:`parameters`, or None where they do not exist (omega1^2 <= 0: no lateral oscillation)."""
+        """:meth:`parameters`, or None where they do not exist (omega1^2 or Omega^2 <= 0: no oscillation)."""
         try:
-            return self.parameters(alpha0_deg)
+            par = self.parameters(alpha0_deg)
         except (ValueError, ZeroDivisionError):
             return None
+        return par if par["omega1"] > 0 and par["Omega"] > 0 else None
 
     def onset_mu(self, lo_deg: float | None = None, hi_deg: float | None = None) -> float:
         """alpha0 (deg) where mu changes sign from negative to positive (Sec. IV: the onset)."""

@@ -70,8 +70,9 @@ def classify(grid, dutch_roll_real, eigenvalue_crossings, mu_crossings, p1_at_on
     if missing:
         where = ", ".join(f"{a:.1f}-{b:.1f} deg" if b > a else f"{a:.1f} deg" for a, b in missing)
         regime = "no_dutch_roll"
-        statements.append(f"The lateral mode is not oscillatory at {where}: there is no Dutch roll there, and "
-                          "the theory, which is built on the Dutch-roll oscillation, does not apply.")
+        statements.append(f"The lateral mode is not oscillatory at {where} (no oscillatory lateral eigenvalue, or "
+                          "omega1^2 <= 0 in Eq. 8): there is no Dutch roll there, and the theory, which is built on "
+                          "the Dutch-roll oscillation, does not apply.")
     elif len(mu_crossings) > 1:
         regime = "several_onsets"
         listed = "; ".join(f"{c['alpha0_deg']:.3f} deg ({'- to +' if c['direction'] == 'up' else '+ to -'})"

@@ -86,7 +86,7 @@ def _limit_cycle_rows(key, lco):
                  "agrees" if ok_ratio and err.get("theta_mean") is not None and abs(err["theta_mean"]) <= OFFSET_TOL else
                  "partly" if ok_ratio else "differs"))
     tm = lco.get("third_mode")
-    if tm:
+    if tm and tm["numerical"] and tm["analytic"]:
         same_sign = tm["numerical"]["extreme"] * tm["analytic"]["extreme"] > 0
         rows.append(("a slow third mode C(t) makes the roll initially asymmetric", "asymmetry, predicted",
                      f"slow part of the simulated roll reaches {tm['numerical']['extreme']:+.4f} rad at "

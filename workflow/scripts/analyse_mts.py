@@ -30,7 +30,8 @@ def main(sm):
     onset_mu = next((c["alpha0_deg"] for c in mu_crossings if c["direction"] == "up"), None)
     onset_eig = lin["onset_deg"]["eigenvalue"]
     scan = lin["linear_scan"]
-    dutch_roll_real = [math.nan if x is None else x for x in scan["dutch_roll_real"]]
+    # no Dutch roll for the theory where the lateral eigenvalues are not oscillatory or omega1^2 <= 0 (same grid)
+    dutch_roll_real = [math.nan if x is None or par is None else x for x, par in zip(scan["dutch_roll_real"], pars)]
     checks, p1_onset = {}, None
     if onset_eig is not None:
         p1_onset, p1_lyap = P.parameters(onset_eig)["p1"], P.p1_lyapunov(onset_eig)
