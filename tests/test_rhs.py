@@ -134,24 +134,18 @@ def _children(cache_dir, n):
     return [out.split() for out, _ in outs]
 
 
-def test_disk_cache_across_processes(tmp_path):
-    # a fresh interpreter loads numba's cached machine code: no recompile of the rhs (nor of the
-    # integrator, compiled and cached once for every rhs), and bit for bit the same history as
-    # an in-memory compile
-    (first,), (second,) = _children(tmp_path, 1), _children(tmp_path, 1)
-    assert first[:2] == ["0", "1"] and second[:2] == ["1", "0"]
-    assert first[2:4] == second[2:4] == ["1", "0"]
-    memory = simulate(compile_rhs([x, v], [v, sp.sin(x) - x**3]), [1.0, 0.0], 5.0)
-    assert first[4] == second[4] == hashlib.sha256(memory.x.tobytes()).hexdigest()
-
-
-def test_two_jobs_racing_for_one_entry_both_succeed(tmp_path):
+def test_racing_jobs_then_a_fresh_process_share_one_cache_entry(tmp_path):
+    # two jobs compiling the same field at once both succeed and leave one module; a later fresh
+    # interpreter loads numba's cached machine code: no recompile of the rhs (nor of the
+    # integrator, compiled and cached once for every rhs); all three give bit for bit the
+    # history of an in-memory compile
     a, b = _children(tmp_path, 2)
-    assert a[4] == b[4]
     entry = f"rhs_{rhs.cache_key([x, v], [v, sp.sin(x) - x**3], [])}.py"
     assert [p.name for p in tmp_path.iterdir() if p.is_file()] == [entry]
     (again,) = _children(tmp_path, 1)
-    assert again[:2] == ["1", "0"] and again[4] == a[4]
+    assert again[:4] == ["1", "0", "1", "0"]
+    memory = simulate(compile_rhs([x, v], [v, sp.sin(x) - x**3]), [1.0, 0.0], 5.0)
+    assert a[4] == b[4] == again[4] == hashlib.sha256(memory.x.tobytes()).hexdigest()
 
 
 def test_default_cache_dir(monkeypatch, tmp_path):
