@@ -220,3 +220,24 @@ def test_no_dutch_roll_where_omega1_squared_is_negative():
     real = [math.nan if P.parameters_or_none(a) is None else P.linear.dutch_roll(a).real for a in grid]
     found = regime.classify(grid, real, [], [], None, (20, 40))
     assert found["regime"] == "no_dutch_roll" and found["no_dutch_roll_deg"][0][0] == 20.0
+
+
+def test_columns_of_the_new_tables(builds, pipeline):
+    """The headers of the tables the regime and theory steps write, for the default and a subcritical aircraft,
+    and the fifth-order columns agreeing with the summary where both exist."""
+    orders = ("paper", "third_order", "fifth_order")
+    expected = {
+        "continuation/R1/orders.csv": ["alpha0_deg", "beta_amp_continuation", *(f"beta_amp_{o}" for o in orders),
+                                       *(f"relative_error_{o}" for o in orders)],
+        "continuation/R1/history_fifth_order.csv": ["t", "beta_fifth_order", "phi_fifth_order", "theta_fifth_order"],
+        "continuation/R1/comparison.csv": ["alpha0_deg", "beta_amp_continuation", "beta_amp_analytic",
+                                           "relative_error", "stable"],
+        "continuation/R1/branch.csv": ["alpha0_deg", "period", "beta_amp", "phi_amp", "theta_amp", "theta_mean",
+                                       "stable"],
+    }
+    for root in (pipeline / DEFAULT, builds["subcritical_fighter"], builds["stable_fighter"]):
+        for path, header in expected.items():
+            assert (root / path).read_text().splitlines()[0].split(",") == header, (root, path)
+    table = np.genfromtxt(pipeline / DEFAULT / "continuation/R1/orders.csv", delimiter=",", names=True)
+    assert np.allclose(table["relative_error_fifth_order"],
+                       table["beta_amp_fifth_order"] / table["beta_amp_continuation"] - 1, equal_nan=True)
