@@ -6,7 +6,7 @@ import sympy as sp
 
 from wingrock import bifurcation as bf
 from wingrock import mts
-from wingrock.mts import A1, A2
+from wingrock.mts import A1
 
 x, y = sp.symbols("x y", real=True)
 p1, p2, nu, q1, q2 = sp.symbols("p1 p2 nu q1 q2", real=True)

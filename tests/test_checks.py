@@ -1,9 +1,6 @@
 """Checks at workflow start: the bad-input corpus, source attribution, command-line numbers, run_step."""
 
 import logging
-import math
-import re
-import sys
 from types import SimpleNamespace
 
 import pytest

@@ -2,7 +2,6 @@
 onset (summary part)."""
 import math
 
-import numpy as np
 
 from wingrock import aircraft, eom, linear, regime
 from wingrock.files import read_json, write_json
