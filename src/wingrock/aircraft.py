@@ -23,8 +23,6 @@ import shlex
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import sympy as sp
-
 from .errors import InputError
 
 __all__ = ["SYMBOLS", "LATERAL", "MOMENT_PARITY", "SCALARS", "STATED", "RANGES", "MAX_COEFFICIENT",
@@ -133,12 +131,14 @@ class Aircraft:
                             t["line"]) for t in terms] for m, terms in d["moments"].items()}
         return cls(**{k: d.get(k, {}) if k == "stated" else d[k] for k in _DATA_FIELDS}, moments=moments)
 
-    def moment_expr(self, moment: str, symbols: dict[str, sp.Symbol] | None = None) -> sp.Expr:
+    def moment_expr(self, moment: str, symbols: dict | None = None):
         """The polynomial ``moment`` (C_l, C_m or C_n) as an exact sympy expression.
 
         Coefficients become exact rationals (``0.975`` -> ``39/40``), so the derived equations of
         motion are exact expressions in alpha0.
         """
+        import sympy as sp  # here: the start-up check parses data files on every snakemake call, without sympy
+
         syms = symbols or {s: sp.Symbol(s) for s in SYMBOLS}
         return sp.Add(*[sp.Rational(repr(t.coefficient)) * sp.Mul(*[syms[s] ** k for s, k in t.powers.items()])
                         for t in self.moments[moment]])
