@@ -21,7 +21,8 @@ from .aircraft import Aircraft
 from .linear import dutch_roll
 from .predict import Predictor
 
-__all__ = ["ORDERS", "TOLERANCES", "AircraftNormalForm", "history", "longest_run", "order_amplitudes", "theory_summary"]
+__all__ = ["ORDERS", "TOLERANCES", "AircraftNormalForm", "history", "longest_run", "normal_forms",
+           "order_amplitudes", "theory_summary"]
 
 #: Orders of the theory summarised by :func:`theory_summary` (the paper's MTS is "paper").
 ORDERS = {"third_order": 3, "fifth_order": 5}
@@ -120,32 +121,42 @@ def longest_run(alpha_deg, ok) -> list[float] | None:
     return None if best is None else [float(alpha_deg[best[0]]), float(alpha_deg[best[1] - 1])]
 
 
-def order_amplitudes(ac: Aircraft, cubic: eom.CubicModel, alpha_deg) -> dict[str, np.ndarray]:
+def normal_forms(ac: Aircraft) -> dict[str, AircraftNormalForm]:
+    """{order key: :class:`AircraftNormalForm`} for each of :data:`ORDERS` (a Taylor expansion each)."""
+    return {key: AircraftNormalForm(ac, order) for key, order in ORDERS.items()}
+
+
+def order_amplitudes(ac: Aircraft, cubic: eom.CubicModel, alpha_deg, predictor: Predictor | None = None,
+                     models: dict | None = None) -> dict[str, np.ndarray]:
     """Predicted beta amplitude over ``alpha_deg`` of the paper's MTS ("paper") and of each of :data:`ORDERS`
-    (nan where a theory predicts no stable cycle)."""
+    (nan where a theory predicts no stable cycle). ``predictor`` and ``models`` (:func:`normal_forms`) are
+    built when not given."""
     a = np.asarray(alpha_deg, dtype=float)
-    predictor = Predictor(ac, cubic)
+    predictor = predictor or Predictor(ac, cubic)
+    models = models or normal_forms(ac)
     out = {"paper": np.array([np.nan if not s.limit_cycle else s.beta_amp for s in map(predictor.steady, a)])}
-    for key, order in ORDERS.items():
-        out[key] = AircraftNormalForm(ac, order).beta_amplitude(a) if len(a) else np.array([])
+    for key in ORDERS:
+        out[key] = models[key].beta_amplitude(a) if len(a) else np.array([])
     return out
 
 
 def theory_summary(ac: Aircraft, cubic: eom.CubicModel, branch_alpha_deg, branch_beta_amp,
-                   hopf_deg: float | None, amplitudes: dict | None = None) -> dict:
+                   hopf_deg: float | None, amplitudes: dict | None = None, predictor: Predictor | None = None,
+                   models: dict | None = None) -> dict:
     """``theory`` of summary.json: p1 at the Hopf point (paper's MTS, exact third order, first
     Lyapunov coefficient), the paper's error budget (percent of |p1_exact|, see
     :mod:`wingrock.error_budget`) and, for the paper and each of :data:`ORDERS`, the alpha0 ranges
     over the branch points where the beta amplitude is within each of :data:`TOLERANCES` of the
-    continued branch (``amplitudes``: :func:`order_amplitudes` at the branch points, computed when not
-    given). None values where there is no Hopf point or no stable cycle."""
-    predictor = Predictor(ac, cubic)
+    continued branch (``amplitudes``: :func:`order_amplitudes` at the branch points; it, ``predictor`` and
+    ``models`` are computed when not given). None values where there is no Hopf point or no stable cycle."""
+    predictor = predictor or Predictor(ac, cubic)
+    models = models or normal_forms(ac)
     a = np.asarray(branch_alpha_deg, dtype=float)
     reference = np.asarray(branch_beta_amp, dtype=float)
-    amplitudes = order_amplitudes(ac, cubic, a) if amplitudes is None else amplitudes
+    amplitudes = order_amplitudes(ac, cubic, a, predictor, models) if amplitudes is None else amplitudes
     exact, budget, lyapunov = None, None, None
     if hopf_deg is not None:
-        nf = AircraftNormalForm(ac, 3).normal_form(hopf_deg)
+        nf = models["third_order"].normal_form(hopf_deg)
         exact = None if nf is None else nf.p1
         lyapunov = predictor.p1_lyapunov(hopf_deg)
         budget = error_budget.error_budget(error_budget.ingredients(cubic, hopf_deg))["pieces_percent"]

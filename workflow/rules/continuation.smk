@@ -50,6 +50,7 @@ rule analyse_theory:
         continuation=rules.continue_branch.output.summary,
         aircraft=rules.parse_appendix.output.json,
         coefficients=rules.derive_eom.output.json,
+        amplitude_equations=rules.derive_mts.output.json,
         analysis=f"{RES}/analysis/{{reading}}/summary.json",
     output:
         csv=f"{RES}/continuation/{{reading}}/orders.csv",

@@ -3,7 +3,7 @@ branch (orders.csv, one column per order), p1 at the Hopf point three ways, the 
 fifth-order prediction at every simulated angle (summary part) and its time history at the limit-cycle angle."""
 import numpy as np
 
-from wingrock import aircraft, cases, eom, simulate, theory
+from wingrock import aircraft, cases, eom, mts, predict, simulate, theory
 from wingrock.files import read_json, read_table, write_json, write_table
 from wingrock.pipeline import angle_key, log, run_step
 
@@ -23,15 +23,18 @@ def main(sm):
     a, reference = branch["alpha0_deg"][keep], branch["beta_amp"][keep]
     order = np.argsort(a)
     a, reference = a[order], reference[order]
-    amplitudes = theory.order_amplitudes(ac, cubic, a)
-    summary = theory.theory_summary(ac, cubic, a, reference, hopf, amplitudes)
+    # one predictor from the derived amplitude equations and one normal form per order serve every step below
+    predictor = predict.Predictor(ac, cubic, mts.AmplitudeEquations.from_dict(read_json(sm.input.amplitude_equations)))
+    models = theory.normal_forms(ac)
+    amplitudes = theory.order_amplitudes(ac, cubic, a, predictor, models)
+    summary = theory.theory_summary(ac, cubic, a, reference, hopf, amplitudes, predictor, models)
     log.info("p1 at the Hopf point %s; accuracy %s", summary["p1_hopf"],
              {k: v for k, v in summary.items() if k in ("paper", *theory.ORDERS)})
     with np.errstate(invalid="ignore", divide="ignore"):
         write_table(sm.output.csv, {"alpha0_deg": a, "beta_amp_continuation": reference,
                                     **{f"beta_amp_{k}": v for k, v in amplitudes.items()},
                                     **{f"relative_error_{k}": v / reference - 1 for k, v in amplitudes.items()}})
-    fifth = theory.AircraftNormalForm(ac, theory.ORDERS["fifth_order"])
+    fifth = models["fifth_order"]
     placed = read_json(sm.input.analysis)["angles"]
     write_json({"theory": summary, "cases": {angle_key(x): {"analytic_fifth_order": fifth.steady(x)}
                                              for x in placed["cases_deg"]}}, sm.output.summary)
