@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from conftest import DEFAULT, FIGURES, REPO_ROOT, run_snakemake, snapshot
 
-from wingrock import aircraft, angles, eom, predict, regime
+from wingrock import aircraft, angles, eom, linear, predict, regime
 
 #: The small configuration of the test builds (merged over config/config.yaml).
 SMALL = {"readings": ["R1"], "reading": "R1", "alpha0_grid": {"points": 41},
@@ -163,8 +163,8 @@ def test_classify_several_onsets_and_no_dutch_roll():
 
 
 def test_crossings_are_refined_roots():
-    """regime.crossings finds every sign change of a function with known roots, with its direction."""
-    found = regime.crossings(lambda x: math.sin(math.radians(x) * 20), 20.0, 40.0)
+    """linear.crossings finds every sign change of a function with known roots, with its direction."""
+    found = linear.crossings(lambda x: math.sin(math.radians(x) * 20), 20.0, 40.0)
     roots = [k * 180 / 20 for k in range(3, 5)]  # sin(20 x) = 0 at x = k pi / 20 rad: 27 and 36 deg
     assert [c["direction"] for c in found] == ["down", "up"]
     assert [c["alpha0_deg"] for c in found] == pytest.approx(roots, abs=1e-8)

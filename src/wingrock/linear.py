@@ -23,15 +23,37 @@ def jacobian_function(cubic: eom.CubicModel):
     return sp.lambdify(eom.a0, J, "numpy")
 
 
-def first_crossing(f, lo: float, hi: float, what: str, n_scan: int = 81) -> float:
-    """First x in [lo, hi] where f changes sign from negative to non-negative: a scan of n_scan
-    points brackets it and brentq refines it to 1e-10. Raises ValueError naming ``what`` if none."""
+#: Points of the scan that brackets sign changes before brentq refines them.
+N_SCAN = 81
+
+
+def crossings(f, lo: float, hi: float, n_scan: int = N_SCAN) -> list[dict]:
+    """Every sign change of f on [lo, hi]: a scan of ``n_scan`` points brackets it, brentq refines it
+    to 1e-10. ``f`` may return nan where it is undefined (no bracket is taken across a nan).
+    Returns [{"alpha0_deg": x, "direction": "up" | "down"}] in increasing x ("up": - to non-negative)."""
     grid = np.linspace(lo, hi, n_scan)
     values = [f(x) for x in grid]
+    out = []
     for a, b, fa, fb in zip(grid, grid[1:], values, values[1:]):
-        if fa < 0 <= fb:
-            return brentq(f, a, b, xtol=1e-10)
-    raise ValueError(f"{what} does not change sign from - to + in [{lo:g}, {hi:g}] deg")
+        if not (math.isfinite(fa) and math.isfinite(fb)):
+            continue
+        if fa < 0 <= fb or fa >= 0 > fb:
+            out.append({"alpha0_deg": float(brentq(f, a, b, xtol=1e-10)), "direction": "up" if fa < 0 else "down"})
+    return out
+
+
+def first_up(found: list[dict]) -> float | None:
+    """The first crossing from - to + of :func:`crossings` (the onset), or None."""
+    return next((c["alpha0_deg"] for c in found if c["direction"] == "up"), None)
+
+
+def first_crossing(f, lo: float, hi: float, what: str, n_scan: int = N_SCAN) -> float:
+    """First x in [lo, hi] where f changes sign from negative to non-negative (:func:`crossings`).
+    Raises ValueError naming ``what`` if none."""
+    x = first_up(crossings(f, lo, hi, n_scan))
+    if x is None:
+        raise ValueError(f"{what} does not change sign from - to + in [{lo:g}, {hi:g}] deg")
+    return x
 
 
 def dutch_roll(lateral_eigenvalues: np.ndarray) -> complex:

@@ -10,62 +10,45 @@ scans of the Dutch-roll eigenvalue and of mu, and says it in a sentence for the 
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
-from scipy.optimize import brentq
 
-__all__ = ["REGIMES", "N_SCAN", "crossings", "classify"]
+from .linear import first_up
+
+__all__ = ["REGIMES", "runs", "classify"]
 
 #: Regimes written to summary.json under "regime".
 REGIMES = ("supercritical", "subcritical", "no_onset", "several_onsets", "no_dutch_roll")
-#: Points of the scan that brackets the sign changes of Re(Dutch roll) and mu before brentq refines them.
-N_SCAN = 81
 
 
-def crossings(f, lo: float, hi: float, n_scan: int = N_SCAN) -> list[dict]:
-    """Every sign change of f on [lo, hi]: a scan of ``n_scan`` points brackets it, brentq refines it
-    to 1e-10. ``f`` may return nan where it is undefined (no bracket is taken across a nan).
-    Returns [{"alpha0_deg": x, "direction": "up" | "down"}] in increasing x ("up": - to +)."""
-    grid = np.linspace(lo, hi, n_scan)
-    values = [f(x) for x in grid]
-    out = []
-    for a, b, fa, fb in zip(grid, grid[1:], values, values[1:]):
-        if not (math.isfinite(fa) and math.isfinite(fb)):
-            continue
-        if fa < 0 <= fb or fa >= 0 > fb:
-            out.append({"alpha0_deg": float(brentq(f, a, b, xtol=1e-10)), "direction": "up" if fa < 0 else "down"})
-    return out
-
-
-def _first_up(cross):
-    return next((c["alpha0_deg"] for c in cross if c["direction"] == "up"), None)
-
-
-def _runs(grid, flags):
-    """[[first, last], ...] of the consecutive grid points where ``flags`` holds."""
-    runs, start = [], None
-    for i, flag in enumerate(list(flags) + [False]):
+def runs(flags) -> list[tuple[int, int]]:
+    """(start, stop) index ranges of the consecutive items where ``flags`` holds."""
+    out, start = [], None
+    for i, flag in enumerate([*flags, False]):
         if flag and start is None:
             start = i
         elif not flag and start is not None:
-            runs.append([float(grid[start]), float(grid[i - 1])])
+            out.append((start, i))
             start = None
-    return runs
+    return out
+
+
+def _ranges(grid, flags):
+    """[[first, last], ...] of the grid points of each run of :func:`runs`."""
+    return [[float(grid[a]), float(grid[b - 1])] for a, b in runs(flags)]
 
 
 def classify(grid, dutch_roll_real, eigenvalue_crossings, mu_crossings, p1_at_onset, validity) -> dict:
     """The regime and its statements.
 
     ``grid`` (deg) and ``dutch_roll_real`` (Re of the Dutch-roll eigenvalue there, nan where the lateral
-    mode is not oscillatory) come from the linear scan; the crossings are :func:`crossings` of
+    mode is not oscillatory) come from the linear scan; the crossings are :func:`wingrock.linear.crossings` of
     Re(Dutch roll) and of mu; ``p1_at_onset`` is the MTS p1 at the eigenvalue onset (None without one).
     The first matching regime of: no_dutch_roll, several_onsets, no_onset, subcritical, supercritical.
     """
     lo, hi = validity
-    onset = _first_up(eigenvalue_crossings)
+    onset = first_up(eigenvalue_crossings)
     real = np.asarray(dutch_roll_real, dtype=float)
-    missing = _runs(grid, ~np.isfinite(real))
+    missing = _ranges(grid, ~np.isfinite(real))
     statements = []
     if missing:
         where = ", ".join(f"{a:.1f}-{b:.1f} deg" if b > a else f"{a:.1f} deg" for a, b in missing)
@@ -79,7 +62,7 @@ def classify(grid, dutch_roll_real, eigenvalue_crossings, mu_crossings, p1_at_on
                            for c in mu_crossings)
         statements.append(f"mu changes sign {len(mu_crossings)} times in [{lo:g}, {hi:g}] deg: {listed}. "
                           "Wing rock sets in and dies out again; each crossing is a Hopf point of its own.")
-    elif onset is None or not any(c["direction"] == "up" for c in mu_crossings):
+    elif onset is None or first_up(mu_crossings) is None:
         regime = "no_onset"
         finite = real[np.isfinite(real)]
         if finite.size and np.all(finite < 0):

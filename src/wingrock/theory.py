@@ -16,7 +16,7 @@ import math
 import numpy as np
 import sympy as sp
 
-from . import eom, error_budget, normal_form, series
+from . import eom, error_budget, normal_form, regime, series
 from .aircraft import Aircraft
 from .linear import dutch_roll
 from .predict import Predictor
@@ -109,15 +109,9 @@ def history(nf: normal_form.NormalForm, beta0: float, betadot0: float, t, index:
 
 
 def longest_run(alpha_deg, ok) -> list[float] | None:
-    """[first, last] alpha0 of the longest run of consecutive points where ``ok`` holds, or None."""
-    best, start = None, None
-    for i, flag in enumerate([*ok, False]):
-        if flag and start is None:
-            start = i
-        elif not flag and start is not None:
-            if best is None or i - start > best[1] - best[0]:
-                best = (start, i)
-            start = None
+    """[first, last] alpha0 of the longest run of consecutive points where ``ok`` holds (the first of equal
+    ones), or None."""
+    best = max(regime.runs(ok), key=lambda r: r[1] - r[0], default=None)
     return None if best is None else [float(alpha_deg[best[0]]), float(alpha_deg[best[1] - 1])]
 
 

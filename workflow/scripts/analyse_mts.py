@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-from wingrock import aircraft, analytic, angles, eom, mts, predict, regime
+from wingrock import aircraft, analytic, angles, eom, linear, mts, predict, regime
 from wingrock.files import read_json, write_json, write_table
 from wingrock.pipeline import alpha0_grid, angle_key, log, run_step
 
@@ -26,8 +26,8 @@ def main(sm):
         par = P.parameters_or_none(a)
         return math.nan if par is None else par["mu"]
 
-    mu_crossings = regime.crossings(mu, lo, hi)
-    onset_mu = next((c["alpha0_deg"] for c in mu_crossings if c["direction"] == "up"), None)
+    mu_crossings = linear.crossings(mu, lo, hi)
+    onset_mu = linear.first_up(mu_crossings)
     onset_eig = lin["onset_deg"]["eigenvalue"]
     scan = lin["linear_scan"]
     # no Dutch roll for the theory where the lateral eigenvalues are not oscillatory or omega1^2 <= 0 (same grid)
@@ -39,7 +39,7 @@ def main(sm):
         checks["p1_vs_lyapunov"] = {"alpha0_deg": onset_eig, "p1_mts": p1_onset, "p1_lyapunov": p1_lyap,
                                     "relative_difference": (p1_onset - p1_lyap) / abs(p1_lyap)}
     mu_grid = np.array([math.nan if par is None else par["mu"] for par in pars])
-    two_re = 2 * np.interp(alphas, scan["alpha0_deg"], dutch_roll_real)
+    two_re = 2 * np.array(dutch_roll_real)
     finite = np.isfinite(mu_grid) & np.isfinite(two_re)
     if finite.any():
         d, e = np.abs(mu_grid - two_re)[finite], two_re[finite]
@@ -54,22 +54,22 @@ def main(sm):
     placed = angles.place(sm.params.angles, ac.stated, found, (lo, hi))
     log.info("regime %s; mu onset %s deg; angles %s", found["regime"], onset_mu, placed)
 
-    linear, cases, values = {}, {}, {}
+    per_case, cases, values = {}, {}, {}
     for a in placed["cases_deg"]:
         key = angle_key(a)
         eigenvalues = P.linear.eigenvalues(a)
-        linear[key] = {"eigenvalues": [[z.real, z.imag] for z in eigenvalues]}
+        per_case[key] = {"eigenvalues": [[z.real, z.imag] for z in eigenvalues]}
         par = P.parameters_or_none(a)
         if par is None:
             cases[key] = {"p1": None, "analytic": vars(analytic.Steady(False, None, None, None, None))}
             continue
         dr = P.linear.dutch_roll(a)
         values[a] = par
-        linear[key].update(mu=par["mu"], omega1=par["omega1"], Omega=par["Omega"], dutch_roll=[dr.real, dr.imag])
+        per_case[key].update(mu=par["mu"], omega1=par["omega1"], Omega=par["Omega"], dutch_roll=[dr.real, dr.imag])
         cases[key] = {"p1": par["p1"], "analytic": vars(analytic.steady_state(par))}
     summary = {"onset_deg": {"mts_mu": onset_mu}, "regime": found["regime"], "statements": found["statements"],
                "regime_details": {k: found[k] for k in ("crossings", "no_dutch_roll_deg", "supercritical")},
-               "angles": placed, "linear": linear, "cases": cases, "checks": checks}
+               "angles": placed, "linear": per_case, "cases": cases, "checks": checks}
     if ac.stated:
         summary["stated"] = ac.stated
     write_json(summary, sm.output.summary)
