@@ -46,7 +46,7 @@ from sympy.printing.str import StrPrinter
 
 __all__ = [
     "ContinuationError", "NoHopfError", "AutoTimeoutError", "ModelFileError",
-    "HopfPoint", "ContinuationResult", "xpp_ode_text", "hopf_continuation",
+    "HopfPoint", "ContinuationResult", "branch_columns", "xpp_ode_text", "hopf_continuation",
 ]
 
 #: Longest line written to an .ode file (XPPAUT truncates at ~1024 silently).
@@ -241,13 +241,18 @@ class ContinuationResult:
     maximum: dict[str, np.ndarray] = field(repr=False)
 
     def columns(self, amplitudes=None, means=None) -> dict[str, np.ndarray]:
-        """One entry per orbit: ``alpha0_deg, period, <s>_amp..., <s>_mean..., stable`` for the states in
-        ``amplitudes`` and ``means`` (default: all states), for :func:`wingrock.files.write_table`."""
+        """One entry per orbit under :func:`branch_columns` for the states in ``amplitudes`` and ``means``
+        (default: all states), for :func:`wingrock.files.write_table`."""
         amplitudes = list(self.states if amplitudes is None else amplitudes)
         means = list(self.states if means is None else means)
-        return {"alpha0_deg": self.alpha0_deg, "period": self.period,
-                **{f"{s}_amp": self.amplitude[s] for s in amplitudes}, **{f"{s}_mean": self.mean[s] for s in means},
-                "stable": self.stable.astype(float)}
+        values = [self.alpha0_deg, self.period, *(self.amplitude[s] for s in amplitudes),
+                  *(self.mean[s] for s in means), self.stable.astype(float)]
+        return dict(zip(branch_columns(amplitudes, means), values))
+
+
+def branch_columns(amplitudes, means) -> list[str]:
+    """Column names of a branch table: ``alpha0_deg, period, <s>_amp..., <s>_mean..., stable``."""
+    return ["alpha0_deg", "period", *(f"{s}_amp" for s in amplitudes), *(f"{s}_mean" for s in means), "stable"]
 
 
 # -- AUTO run (in a child process, so that it can be time-limited) ---------------

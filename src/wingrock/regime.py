@@ -14,7 +14,7 @@ import numpy as np
 
 from .linear import first_up
 
-__all__ = ["REGIMES", "runs", "classify"]
+__all__ = ["REGIMES", "runs", "longest_run", "classify"]
 
 #: Regimes written to summary.json under "regime".
 REGIMES = ("supercritical", "subcritical", "no_onset", "several_onsets", "no_dutch_roll")
@@ -30,6 +30,12 @@ def runs(flags) -> list[tuple[int, int]]:
             out.append((start, i))
             start = None
     return out
+
+
+def longest_run(grid, flags) -> list[float] | None:
+    """[first, last] grid value of the longest run of :func:`runs` (the first of equal ones), or None."""
+    best = max(runs(flags), key=lambda r: r[1] - r[0], default=None)
+    return None if best is None else [float(grid[best[0]]), float(grid[best[1] - 1])]
 
 
 def _ranges(grid, flags):

@@ -21,7 +21,7 @@ from .aircraft import Aircraft
 from .linear import dutch_roll
 from .predict import Predictor
 
-__all__ = ["ORDERS", "TOLERANCES", "AircraftNormalForm", "history", "longest_run", "normal_forms",
+__all__ = ["ORDERS", "TOLERANCES", "AircraftNormalForm", "history", "normal_forms",
            "order_amplitudes", "theory_summary"]
 
 #: Orders of the theory summarised by :func:`theory_summary` (the paper's MTS is "paper").
@@ -108,13 +108,6 @@ def history(nf: normal_form.NormalForm, beta0: float, betadot0: float, t, index:
     return out
 
 
-def longest_run(alpha_deg, ok) -> list[float] | None:
-    """[first, last] alpha0 of the longest run of consecutive points where ``ok`` holds (the first of equal
-    ones), or None."""
-    best = max(regime.runs(ok), key=lambda r: r[1] - r[0], default=None)
-    return None if best is None else [float(alpha_deg[best[0]]), float(alpha_deg[best[1] - 1])]
-
-
 def normal_forms(ac: Aircraft) -> dict[str, AircraftNormalForm]:
     """{order key: :class:`AircraftNormalForm`} for each of :data:`ORDERS` (a Taylor expansion each)."""
     return {key: AircraftNormalForm(ac, order) for key, order in ORDERS.items()}
@@ -160,5 +153,5 @@ def theory_summary(ac: Aircraft, cubic: eom.CubicModel, branch_alpha_deg, branch
     with np.errstate(invalid="ignore"):
         for key, amp in amplitudes.items():
             error = np.abs(amp / reference - 1)
-            out[key] = {name: longest_run(a, error <= tol) for name, tol in TOLERANCES.items()}
+            out[key] = {name: regime.longest_run(a, error <= tol) for name, tol in TOLERANCES.items()}
     return out

@@ -9,16 +9,18 @@ import math
 import numpy as np
 
 from wingrock import aircraft, eom, mts, predict
-from wingrock.theory import longest_run
 from wingrock.files import read_json, read_table, write_json, write_table
 from wingrock.pipeline import log, run_step
+from wingrock.regime import longest_run
+
+#: Columns of comparison.csv.
+COLUMNS = ("alpha0_deg", "beta_amp_continuation", "beta_amp_analytic", "relative_error", "stable")
 
 
 def main(sm):
     tolerance = sm.params.tolerance
     if read_json(sm.input.continuation)["continuation"]["orbits"] == 0:
-        write_table(sm.output.csv, {c: [] for c in ("alpha0_deg", "beta_amp_continuation", "beta_amp_analytic",
-                                                    "relative_error", "stable")})
+        write_table(sm.output.csv, {c: [] for c in COLUMNS})
         write_json({"continuation": {"analytic_within_tolerance_deg": None, "tolerance": tolerance, "fold_deg": None,
                                      "sweep": {}}}, sm.output.summary)
         return
@@ -42,9 +44,7 @@ def main(sm):
     a = branch["alpha0_deg"]
     analytic = np.array([amplitude(x) for x in a])
     error = (analytic - branch["beta_amp"]) / branch["beta_amp"]
-    write_table(sm.output.csv, {"alpha0_deg": a, "beta_amp_continuation": branch["beta_amp"],
-                                "beta_amp_analytic": analytic, "relative_error": error,
-                                "stable": branch["stable"]})
+    write_table(sm.output.csv, dict(zip(COLUMNS, (a, branch["beta_amp"], analytic, error, branch["stable"]))))
     limit = longest_run(a, np.abs(error) <= tolerance)
     points = {}
     for path in sm.input.simulations:

@@ -18,9 +18,7 @@ def main(sm):
     cfg, orbit_range = sm.params.continuation, read_json(sm.input.analysis)["angles"]["orbit_range_deg"]
     if orbit_range is None:
         log.info("no onset in the validity range: nothing to continue")
-        empty = {c: [] for c in ("alpha0_deg", "period", *(f"{s}_amp" for s in AMPLITUDES),
-                                 *(f"{s}_mean" for s in MEANS), "stable")}
-        write_table(sm.output.csv, empty, exact=True)
+        write_table(sm.output.csv, {c: [] for c in continuation.branch_columns(AMPLITUDES, MEANS)}, exact=True)
         write_table(sm.output.floquet, {"alpha0_deg": []})
         write_json({"onset_deg": {"continuation": None},
                     "continuation": {"hopf_deg": None, "orbits": 0, "range_deg": None, "stable_everywhere": None,

@@ -1,7 +1,7 @@
 """Rule simulate_case: both models and the analytic solution at one alpha0 (Sec. III.C, IV)."""
 import numpy as np
 
-from wingrock import aircraft, cases, eom, mts, predict
+from wingrock import aircraft, cases, eom, mts, predict, simulate
 from wingrock.files import read_json, write_json, write_table
 from wingrock.pipeline import angle_key, log, run_step
 
@@ -22,7 +22,7 @@ def main(sm):
     for name, (sim, result) in runs.items():
         log.info("%s at %.1f deg: %s (%.2f s wall)", name, alpha0, sim.message, sim.wall_time)
     case = {name: result for name, (_, result) in runs.items()}
-    t = cases.simulate.output_grid(settings.t_end, settings.dt)
+    t = simulate.output_grid(settings.t_end, settings.dt)
     # histories on the full output grid (nan after an early stop)
     histories = {}
     for name, (sim, _) in runs.items():
