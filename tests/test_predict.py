@@ -1,12 +1,16 @@
 """MTS predictions for the appendix aircraft against independent numerical methods."""
 
+import json
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 import sympy as sp
 
-from wingrock import aircraft, eom, mts, predict
+from wingrock import aircraft, cases, eom, mts, predict
+from wingrock.parameters import NAMESPACE, Parameters
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "generic_fighter.txt"
 
@@ -52,3 +56,48 @@ def test_steady_state_is_eq49(predictor):
     assert s.beta_amp == pytest.approx(math.sqrt(-par["mu"] / (2 * par["p1"])), rel=1e-14)
     assert s.phi_amp == pytest.approx(abs(par["kappa1"]) / par["omega1"] ** 2 * s.beta_amp, rel=1e-14)
     assert not predictor.steady(29.1).limit_cycle  # mu < 0 below the onset
+
+
+def test_generated_sources_evaluate_bit_for_bit(predictor):
+    """What rule generate_code stores (predict.sources, through JSON) evaluates without sympy to exactly the
+    predictor's numbers, and the coefficients to exactly eom.named_functions' (sympy's own lambdify)."""
+    loaded = Parameters(json.loads(json.dumps(predictor.sources)))
+    named = eom.named_functions(predictor.cubic)
+    for a in (20.0, 25.0, 29.1, 29.4, 31.0, 35.0, 40.0):
+        assert loaded.parameters_or_none(a) == predictor.parameters_or_none(a) is not None, a
+        c = loaded.coefficients(a)
+        assert c.keys() == named.keys()
+        assert all(c[n] == f(math.radians(a)) for n, f in named.items()), a
+
+
+def test_namespace_is_lambdifys():
+    """The sources run with the globals lambdify gives its math-module functions (other than its symbols)."""
+    x = sp.Symbol("x")
+    generated = sp.lambdify(x, sp.sqrt(x) + sp.E + sp.log(x) + sp.Abs(x), "math").__globals__
+    theirs = {k: v for k, v in generated.items() if not k.startswith("__") and not isinstance(v, sp.Basic)}
+    assert theirs.keys() == NAMESPACE.keys()
+    assert all(NAMESPACE[k] is v for k, v in theirs.items())
+
+
+def test_a_simulation_job_gets_the_same_models_and_parameters_without_sympy(predictor, tmp_path):
+    """generate_code's code.json (keys as written by the rule) read back in a fresh interpreter that imports only
+    what simulate_case imports: no sympy, and the same derivatives and parameters bit for bit."""
+    models = cases.Models.derive(predictor.aircraft, predictor.cubic)
+    code = {"models": models.to_dict(), "parameters": predictor.sources}
+    assert code["models"].keys() == {"full", "cubic", "gV"}
+    assert all(code["models"][n].keys() == {"key", "states", "params", "source"} for n in ("full", "cubic"))
+    path = tmp_path / "code.json"
+    path.write_text(json.dumps(code))
+    y, x, p = [0.05, 0.1, 0.03, 0.2, -0.1, 0.05], [0.05, 0.1, 0.03, 0.01, 0.02, 0.03], [math.radians(31.0)]
+    job = ("import json, sys\n"
+           "from wingrock import aircraft, cases, files, parameters, pipeline, simulate\n"
+           f"code = json.loads(open({str(path)!r}).read())\n"
+           "m = cases.Models.from_dict(code['models'])\n"
+           f"print(json.dumps({{'full': m.full(0.0, {y}, {p}).tolist(), 'cubic': m.cubic(0.0, {x}, {p}).tolist(),\n"
+           "                  'gV': m.gV, 'par': parameters.Parameters(code['parameters']).parameters(31.0),\n"
+           "                  'sympy': 'sympy' in sys.modules}))\n")
+    out = json.loads(subprocess.run([sys.executable, "-c", job], capture_output=True, text=True, check=True).stdout)
+    assert not out["sympy"]
+    assert out["full"] == models.full(0.0, y, p).tolist() and out["cubic"] == models.cubic(0.0, x, p).tolist()
+    assert out["gV"] == float(eom.Constants.of(predictor.aircraft).gV)
+    assert out["par"] == predictor.parameters(31.0)

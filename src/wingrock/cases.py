@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import analytic, eom, rhs, signals, simulate
+from . import analytic, rhs, signals, simulate
 from .aircraft import Aircraft
 
 #: Validity of the small-attitude models: a bank or pitch beyond 90 deg is outside them.
@@ -48,22 +48,50 @@ class Settings:
         return cls(cfg["t_end_s"], cfg["rtol"], cfg["atol"], cfg["dt_s"], cfg["window_s"])
 
 
-def initial_states(ac: Aircraft, alpha0_deg: float, attitude: dict) -> tuple[list[float], list[float]]:
-    """(y0 of the full model, x0 of the cubic model) for the attitude and zero body rates."""
+def initial_states(gV: float, alpha0_deg: float, attitude: dict) -> tuple[list[float], list[float]]:
+    """(y0 of the full model, x0 of the cubic model) for the attitude and zero body rates; ``gV`` is g/V."""
     b, f, th = attitude["beta"], attitude["phi"], attitude["theta"]
-    betadot = float(eom.Constants.of(ac).gV) * f * math.cos(math.radians(alpha0_deg))
+    betadot = gV * f * math.cos(math.radians(alpha0_deg))
     return [b, f, th, 0.0, 0.0, 0.0], [b, f, th, betadot, 0.0, 0.0]
 
 
+@dataclass(frozen=True)
 class Models:
-    """Compiled right-hand sides of both models, with alpha0 (rad) as a run-time parameter."""
+    """Compiled right-hand sides of both models, with alpha0 (rad) as a run-time parameter, and g/V.
 
-    def __init__(self, ac: Aircraft, cubic: eom.CubicModel, cache_dir=None):
-        """``cache_dir``: the compile cache (default :func:`wingrock.rhs.default_cache_dir`)."""
+    :meth:`derive` generates them from the symbolic models (sympy); :meth:`to_dict` and :meth:`from_dict`
+    carry them to the simulation jobs, which then load them from the compile cache without sympy.
+    """
+
+    full: rhs.RHS
+    cubic: rhs.RHS
+    gV: float
+
+    @classmethod
+    def derive(cls, ac: Aircraft, cubic, cache_dir=None) -> "Models":
+        """Both fields of ``ac`` and its :class:`wingrock.eom.CubicModel` ``cubic`` through
+        :func:`wingrock.rhs.compile_rhs`; ``cache_dir`` defaults to :func:`wingrock.rhs.default_cache_dir`."""
+        from . import eom
+
         cache_dir = cache_dir or rhs.default_cache_dir()
-        self.aircraft = ac
-        self.full = rhs.compile_rhs(eom.Y, eom.as_floats(eom.full_model(ac)), (eom.a0,), cache_dir=cache_dir)
-        self.cubic = rhs.compile_rhs(eom.X, eom.as_floats(cubic.first_order()), (eom.a0,), cache_dir=cache_dir)
+        return cls(rhs.compile_rhs(eom.Y, eom.as_floats(eom.full_model(ac)), (eom.a0,), cache_dir=cache_dir),
+                   rhs.compile_rhs(eom.X, eom.as_floats(cubic.first_order()), (eom.a0,), cache_dir=cache_dir),
+                   float(eom.Constants.of(ac).gV))
+
+    def to_dict(self) -> dict:
+        """JSON-ready: each field's cache key, states, parameters and source; g/V as its exact repr (the
+        JSON writer rounds numbers to 12 digits)."""
+        fields = {name: {"key": f.key, "states": list(f.states), "params": list(f.params), "source": f.source}
+                  for name, f in (("full", self.full), ("cubic", self.cubic))}
+        return {**fields, "gV": repr(self.gV)}
+
+    @classmethod
+    def from_dict(cls, data: dict, cache_dir=None) -> "Models":
+        """Inverse of :meth:`to_dict` (:func:`wingrock.rhs.load_rhs`, no sympy)."""
+        cache_dir = cache_dir or rhs.default_cache_dir()
+        full, cubic = (rhs.load_rhs(data[n]["key"], data[n]["source"], data[n]["states"], data[n]["params"], cache_dir)
+                       for n in ("full", "cubic"))
+        return cls(full, cubic, float(data["gV"]))
 
 
 #: Envelope words of the summary for the kinds of :func:`wingrock.signals.amplitude_trend`.
@@ -92,7 +120,7 @@ def measure(t, beta, phi, theta, window: float) -> dict:
 
 def simulate_models(models: Models, alpha0_deg: float, attitude: dict, s: Settings) -> dict:
     """Integrate both models; returns {model: (Simulation, measurements)}."""
-    y0, x0 = initial_states(models.aircraft, alpha0_deg, attitude)
+    y0, x0 = initial_states(models.gV, alpha0_deg, attitude)
     out = {}
     for name, field, z0 in (("numerical", models.full, y0), ("numerical_cubic", models.cubic, x0)):
         sim = simulate.simulate(field, z0, s.t_end, params=[math.radians(alpha0_deg)], rtol=s.rtol, atol=s.atol,
@@ -110,7 +138,7 @@ def simulate_models(models: Models, alpha0_deg: float, attitude: dict, s: Settin
 
 def analytic_response(par: dict, models: Models, alpha0_deg: float, attitude: dict, s: Settings):
     """Eqs. 15-19, 32, 36, 49-60 from the cubic model's initial state, and its measurements."""
-    _, x0 = initial_states(models.aircraft, alpha0_deg, attitude)
+    _, x0 = initial_states(models.gV, alpha0_deg, attitude)
     t = simulate.output_grid(s.t_end, s.dt)  # the simulations' grid, so histories line up
     resp = analytic.response(par, x0, t)
     bad = ~(np.isfinite(resp.beta) & np.isfinite(resp.phi) & np.isfinite(resp.theta))

@@ -9,6 +9,7 @@ coefficient of the full nonlinear model at the Hopf point (Kuznetsov's normal-fo
 
 from __future__ import annotations
 
+import inspect
 import math
 from functools import cached_property
 
@@ -17,51 +18,42 @@ import sympy as sp
 from . import analytic, bifurcation, eom, mts
 from .aircraft import Aircraft
 from .linear import Linearisation, first_crossing
+from .parameters import ROOTS, Parameters
 
 #: Columns of results/<aircraft>/analysis/<reading>/parameters.csv after alpha0_deg.
 COLUMNS = ("mu", "p1", "p2", "p3", "p4", "p5", "nu", "q1", "q2", "q3", "q4", "q5", "omega1", "Omega",
            "omega2", "u1", "vartheta", "c2", "m0", "m1", "m2")
 
 
-class Predictor:
+def _lambdified(args, expr) -> str:
+    """Source of ``sympy.lambdify(args, expr, "math")``."""
+    return inspect.getsource(sp.lambdify(args, expr, "math"))
+
+
+def sources(cubic: eom.CubicModel, amp: mts.AmplitudeEquations) -> dict:
+    """Python sources of the Eq. 8 coefficients in alpha0 (for omega1, Omega: of their squares) and of the
+    MTS formulas of :data:`COLUMNS` in them, as :class:`wingrock.parameters.Parameters` takes them."""
+    named = cubic.named()
+    coefficients = {n: e for n, e in named.items() if "^2" not in n} | {n: named[f"{n}^2"] for n in ROOTS}
+    formulas = {n: amp.explicit(getattr(amp, n)) for n in COLUMNS if n not in ROOTS}
+    names = sorted({s.name for e in formulas.values() for s in e.free_symbols})
+    args = [sp.Symbol(a) for a in names]
+    return {"coefficients": {n: _lambdified(eom.a0, e) for n, e in coefficients.items()}, "args": names,
+            "formulas": {n: _lambdified(args, e.xreplace({s: sp.Symbol(s.name) for s in e.free_symbols}))
+                         for n, e in formulas.items()}}
+
+
+class Predictor(Parameters):
     """MTS predictions of Eqs. 20-60 evaluated with an aircraft's Eq. 8 coefficients."""
 
     def __init__(self, ac: Aircraft, cubic: eom.CubicModel, amp: mts.AmplitudeEquations | None = None):
         self.aircraft, self.cubic = ac, cubic
-        amp = amp or mts.eq10_amplitude_equations()
-        formulas = {n: amp.explicit(getattr(amp, n)) for n in COLUMNS if n not in ("omega1", "Omega")}
-        names = sorted({s.name for e in formulas.values() for s in e.free_symbols})
-        self._args = names
-        self._formulas = {n: sp.lambdify([sp.Symbol(a) for a in names],
-                                         e.xreplace({s: sp.Symbol(s.name) for s in e.free_symbols}), "math")
-                          for n, e in formulas.items()}
-        self._coefficients = eom.named_functions(cubic)
+        super().__init__(sources(cubic, amp or mts.eq10_amplitude_equations()))
 
     @cached_property
     def linear(self) -> Linearisation:
         """The linearisation of the cubic model (built on first use: its Jacobian takes ~1 s)."""
         return Linearisation(self.cubic)
-
-    def coefficients(self, alpha0_deg: float) -> dict[str, float]:
-        """Eq. 8 coefficients under their paper names at alpha0."""
-        a = math.radians(alpha0_deg)
-        return {n: f(a) for n, f in self._coefficients.items()}
-
-    def parameters(self, alpha0_deg: float) -> dict[str, float]:
-        """mu, p1..p5, nu, q1..q5, omega1, Omega, omega2, u1, vartheta, c2, m0..m2 and kappa1."""
-        c = self.coefficients(alpha0_deg)
-        args = [c[a] for a in self._args]
-        out = {n: float(f(*args)) for n, f in self._formulas.items()}
-        out.update(omega1=c["omega1"], Omega=c["Omega"], kappa1=c["kappa1"])
-        return out
-
-    def parameters_or_none(self, alpha0_deg: float) -> dict[str, float] | None:
-        """:meth:`parameters`, or None where they do not exist (omega1^2 or Omega^2 <= 0: no oscillation)."""
-        try:
-            par = self.parameters(alpha0_deg)
-        except (ValueError, ZeroDivisionError):
-            return None
-        return par if par["omega1"] > 0 and par["Omega"] > 0 else None
 
     def onset_mu(self, lo_deg: float | None = None, hi_deg: float | None = None) -> float:
         """alpha0 (deg) where mu changes sign from negative to positive (Sec. IV: the onset)."""

@@ -2,7 +2,7 @@
 
 
 rule compile_integrator:
-    """numba compiles the DOP853 port once into its on-disk cache (src/wingrock/__pycache__), while the
+    """numba compiles the DOP853 port once per machine into the compile cache (see wingrock.dop853), while the
     equations are derived, instead of in the first simulate_case jobs that start side by side."""
     input:
         code=source_files("workflow/scripts/compile_integrator.py"),
@@ -16,12 +16,29 @@ rule compile_integrator:
         "../scripts/compile_integrator.py"
 
 
+rule generate_code:
+    """Once per reading, what every simulate_case job of it evaluates, generated from the symbolic models
+    (both right-hand sides compiled into the cache of wingrock.rhs on the way)."""
+    input:
+        code=source_files("workflow/scripts/generate_code.py"),
+        aircraft=rules.parse_appendix.output.json,
+        coefficients=rules.derive_eom.output.json,
+        amplitude_equations=rules.derive_mts.output.json,
+    output:
+        json=f"{RES}/eom/{{reading}}/code.json",
+    log:
+        f"{RES}/logs/generate_code/{{reading}}.log",
+    benchmark:
+        f"{RES}/benchmarks/generate_code/{{reading}}.tsv"
+    script:
+        "../scripts/generate_code.py"
+
+
 rule simulate_case:
     input:
         code=source_files("workflow/scripts/simulate_case.py"),
         aircraft=rules.parse_appendix.output.json,
-        coefficients=rules.derive_eom.output.json,
-        amplitude_equations=rules.derive_mts.output.json,
+        generated=rules.generate_code.output.json,
         integrator=rules.compile_integrator.output,
     output:
         json=f"{RES}/simulations/{{reading}}/{{alpha0}}.json",

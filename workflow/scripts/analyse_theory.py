@@ -40,7 +40,8 @@ def main(sm):
                                              for x in placed["cases_deg"]}}, sm.output.summary)
     # the fifth-order history at the limit-cycle angle (Fig. 6), from the simulations' initial state
     alpha0, sim = placed["limit_cycle_deg"], sm.params.simulation
-    _, x0 = cases.initial_states(ac, alpha0, cases.initial_attitude(sim["initial_attitude"], ac.stated))
+    _, x0 = cases.initial_states(float(eom.Constants.of(ac).gV), alpha0,
+                                 cases.initial_attitude(sim["initial_attitude"], ac.stated))
     t = simulate.output_grid(min(sim["t_end_s"], HISTORY_S), sim["dt_s"])
     nf = fifth.normal_form(alpha0)
     states = (np.full((len(eom.Y), t.size), np.nan) if nf is None

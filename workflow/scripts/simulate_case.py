@@ -1,8 +1,9 @@
 """Rule simulate_case: both models and the analytic solution at one alpha0 (Sec. III.C, IV)."""
 import numpy as np
 
-from wingrock import aircraft, cases, eom, mts, predict, simulate
+from wingrock import aircraft, cases, simulate
 from wingrock.files import read_json, write_json, write_table
+from wingrock.parameters import Parameters
 from wingrock.pipeline import angle_key, log, run_step
 
 #: Analytic histories stored beside the simulated ones.
@@ -11,13 +12,12 @@ ANALYTIC = ("beta", "phi", "theta", "A1", "A3", "C", "C_small_modulus", "phi_amp
 
 def main(sm):
     ac = aircraft.load(sm.input.aircraft)
-    cubic = eom.from_dict(read_json(sm.input.coefficients))
-    amp = mts.AmplitudeEquations.from_dict(read_json(sm.input.amplitude_equations))
+    generated = read_json(sm.input.generated)
     alpha0 = float(sm.wildcards.alpha0)
     settings = cases.Settings.from_config(sm.params.simulation)
     attitude = cases.initial_attitude(sm.params.simulation["initial_attitude"], ac.stated)
-    models = cases.Models(ac, cubic)
-    log.info("compiled both right-hand sides in %.1f s", models.full.compile_time + models.cubic.compile_time)
+    models = cases.Models.from_dict(generated["models"])
+    log.info("loaded both right-hand sides in %.1f s", models.full.compile_time + models.cubic.compile_time)
     runs = cases.simulate_models(models, alpha0, attitude, settings)
     for name, (sim, result) in runs.items():
         log.info("%s at %.1f deg: %s (%.2f s wall)", name, alpha0, sim.message, sim.wall_time)
@@ -32,7 +32,7 @@ def main(sm):
             values[: sim.t.size] = sim[state]
             histories[f"{state}_{tag}"] = values
 
-    par = predict.Predictor(ac, cubic, amp).parameters_or_none(alpha0)
+    par = Parameters(generated["parameters"]).parameters_or_none(alpha0)
     try:
         if par is None:
             raise ValueError("no lateral oscillation (omega1^2 <= 0): the theory has no solution here")
