@@ -9,6 +9,7 @@ checks live in :mod:`wingrock.config` and :mod:`wingrock.checks`.
 from __future__ import annotations
 
 import ast
+import functools
 import logging
 import os
 import sys
@@ -26,8 +27,10 @@ log = logging.getLogger("wingrock")
 PACKAGE_DIR = Path(__file__).resolve().parent
 
 
-def _imports(path: Path) -> set[str]:
-    """wingrock modules imported by a Python file (absolute ``wingrock.x`` or relative ``.x``)."""
+@functools.cache
+def _imports(path: Path) -> frozenset[str]:
+    """wingrock modules imported by a Python file (absolute ``wingrock.x`` or relative ``.x``); parsed once
+    per process, as every rule of a workflow asks for the same modules."""
     found = set()
     for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
         if isinstance(node, ast.ImportFrom):
@@ -37,7 +40,7 @@ def _imports(path: Path) -> set[str]:
                 found |= {sub.split(".")[0]} if sub else {a.name for a in node.names}
         elif isinstance(node, ast.Import):
             found |= {a.name.split(".")[1] for a in node.names if a.name.startswith("wingrock.")}
-    return {m for m in found if (PACKAGE_DIR / f"{m}.py").exists()}
+    return frozenset(m for m in found if (PACKAGE_DIR / f"{m}.py").exists())
 
 
 def source_files(*entries: str) -> list[str]:
