@@ -1,11 +1,12 @@
-"""Tests of wingrock.bifurcation: centre manifold, reduced system, equilibria, Lyapunov coefficient."""
+"""Tests of wingrock.bifurcation: centre manifold, reduced system, equilibria (and their samples in
+wingrock.pitchfork), Lyapunov coefficient."""
 
 import numpy as np
 import pytest
 import sympy as sp
 
 from wingrock import bifurcation as bf
-from wingrock import mts
+from wingrock import mts, pitchfork
 from wingrock.mts import A1
 
 x, y = sp.symbols("x y", real=True)
@@ -42,16 +43,29 @@ def test_eq49_equilibria_and_stability():
 def test_branches_are_equilibria_with_correct_stability(b):
     s = np.linspace(-0.5, 0.5, 41)
     flow = lambda r, s: s / 2 * r + b * r**3  # noqa: E731
-    for br in bf.branches(b, s):
+    for br in pitchfork.branches(b, s):
         assert np.allclose(flow(br.amplitude, br.parameter), 0, atol=1e-14)
         dr = 1e-6  # stability from a finite-difference slope of the flow, independent of the code
         slope = (flow(br.amplitude + dr, br.parameter) - flow(br.amplitude - dr, br.parameter)) / (2 * dr)
         keep = np.abs(slope) > 1e-9
         assert np.array_equal(br.stable[keep], slope[keep] < 0)
-    cycle = bf.branches(b, s)[1]
+    cycle = pitchfork.branches(b, s)[1]
     # a stable limit cycle exists only for p1 < 0 (paper, after Eq. 48)
     assert cycle.stable.any() == (b < 0)
     assert bf.hopf_criticality(b) == ("supercritical" if b < 0 else "subcritical")
+
+
+@pytest.mark.parametrize("b", [-0.7, 0.4])
+def test_branches_sample_the_symbolic_equilibria(b):
+    # the numpy samples of wingrock.pitchfork against the sympy equilibria and eigenvalues they evaluate
+    s = np.linspace(-0.5, 0.5, 41)
+    for br, eq in zip(pitchfork.branches(b, s), bf.pitchfork_equilibria(sp.Float(b))):
+        on = lambda expr: np.broadcast_to(sp.lambdify((bf.mu, A1), expr)(br.parameter, br.amplitude),  # noqa: E731
+                                          br.parameter.shape)
+        assert br.parameter.size and np.allclose(br.amplitude, on(eq.amplitude), atol=1e-14)
+        rate = on(eq.eigenvalue)
+        keep = rate != 0
+        assert keep.any() and np.array_equal(br.stable[keep], rate[keep] < 0)
 
 
 def test_slow_mode_equilibria():

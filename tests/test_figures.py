@@ -15,6 +15,8 @@ Regenerate the baselines after an intended change (then look at them before comm
 
 import os
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -145,6 +147,12 @@ def test_save_figure_is_byte_reproducible(output_dir):
     assert pdf_a.read_bytes() == pdf_b.read_bytes()
     assert b"CreationDate" not in pdf_a.read_bytes() and b"ModDate" not in pdf_a.read_bytes()
     assert b"Software" not in png_a.read_bytes()
+
+
+def test_figure_kernels_do_not_import_sympy():
+    """The figure notebooks import wingrock.figures only; it must not pull in sympy (~0.5 s CPU per figure)."""
+    code = "import sys, wingrock.figures; print('sympy' in sys.modules)"
+    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout == "False\n"
 
 
 def test_two_clean_builds_are_byte_identical(pipeline, fresh_dir):

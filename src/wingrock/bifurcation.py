@@ -6,7 +6,8 @@
 * :func:`reduce_on_manifold` -- the flow on the manifold (Eq. 40; Eq. 48 for the paper's system).
 * :func:`pitchfork_equilibria` -- equilibria and their stability for r' = (s/2) r + b r^3, which
   is the reduced lateral system (s = mu, b = p1; Eq. 48-49, Fig. 3) and the slow roll mode
-  (s = vartheta, b = c2/8; Eq. 37, Fig. 2); :func:`branches` gives the data of those figures.
+  (s = vartheta, b = c2/8; Eq. 37, Fig. 2); :func:`wingrock.pitchfork.branches` samples them for
+  those figures.
 * :func:`first_lyapunov_coefficient` -- Kuznetsov's projection formula for l1 at a Hopf point of a
   general vector field, and :func:`p1_from_l1` for the paper's normalisation.
 """
@@ -113,27 +114,6 @@ def hopf_criticality(b) -> str:
     """'supercritical' (stable limit cycle, b < 0), 'subcritical' (b > 0) or 'degenerate'."""
     b = float(b)
     return "supercritical" if b < 0 else "subcritical" if b > 0 else "degenerate"
-
-
-@dataclass(frozen=True)
-class Branch:
-    """Sampled equilibrium branch for a bifurcation diagram (Figs. 2-3)."""
-
-    name: str
-    parameter: np.ndarray
-    amplitude: np.ndarray
-    stable: np.ndarray
-
-
-def branches(b: float, parameter) -> list[Branch]:
-    """Fig. 3 data (b = p1, parameter mu) or Fig. 2 data (b = c2/8, parameter vartheta):
-    the trivial branch and the limit-cycle branch sqrt(-s/(2b)) where it exists, with the
-    stability of each sample from the eigenvalues of :func:`pitchfork_equilibria`."""
-    s = np.asarray(parameter, dtype=float)
-    trivial = Branch("trivial", s, np.zeros_like(s), s < 0)
-    on = -s / (2 * b) >= 0
-    cycle = Branch("limit cycle", s[on], np.sqrt(-s[on] / (2 * b)), s[on] > 0)
-    return [trivial, cycle]
 
 
 # --- first Lyapunov coefficient ----------------------------------------------------------------

@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402 - after selecting the Agg backend
 import numpy as np  # noqa: E402
 
 from .files import read_table, write_table  # noqa: E402,F401 - the notebooks read and write tables here
-from .bifurcation import branches  # noqa: E402
+from .pitchfork import branches  # noqa: E402
 
 STYLE = {
     "figure.figsize": (6.0, 4.0),
