@@ -99,6 +99,9 @@ def execute_notebook(notebook, output, parameters, cwd=".", log=None):
             progress_bar=False,
             stdout_file=log_file,
             stderr_file=log_file,
+            # the cells have written every file when the last one returns: kill the kernel then instead of
+            # asking it to shut down, which costs it ~0.3 s CPU (shutdown and interpreter teardown)
+            shutdown_kernel="immediate",
         )
     except Exception as err:
         if log_file is not None:
