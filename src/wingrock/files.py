@@ -42,11 +42,12 @@ def _round(obj):
 def read_table(path):
     """A CSV with a header row as {column: float array} (empty cells become nan)."""
     with open(path, encoding="utf-8") as fh:
-        header, body = fh.readline().strip(), fh.read().strip()
-    if not body:  # a table without rows (e.g. no branch to continue)
-        return {name: np.array([], dtype=float) for name in header.split(",")}
-    data = np.genfromtxt(path, delimiter=",", names=True, dtype=float, encoding="utf-8")
-    return {name: np.atleast_1d(data[name]) for name in data.dtype.names}
+        names = fh.readline().strip().split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2, encoding="utf-8",
+                      converters=lambda cell: float(cell) if cell else math.nan)
+    if data.size == 0:  # a table without rows (e.g. no branch to continue)
+        data = np.empty((0, len(names)))
+    return {name: data[:, i] for i, name in enumerate(names)}
 
 
 def _cells(values, exact: bool) -> list[str]:

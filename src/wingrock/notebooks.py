@@ -17,9 +17,6 @@ same inputs give byte-identical notebooks.
 import logging
 from pathlib import Path
 
-import nbformat
-import papermill
-
 KERNEL = "python3"
 NOTEBOOK_DIR = Path("workflow/notebooks")
 INJECTED_CELL_ID = "injected-parameters"
@@ -77,6 +74,10 @@ def execute_notebook(notebook, output, parameters, cwd=".", log=None):
     (Snakemake keeps it when it deletes the outputs of a failed job). Raises
     papermill's ``PapermillExecutionError`` if a cell fails.
     """
+    # imported here: the Snakefile imports this module for the figure rules' paths (~0.3 s at every start-up)
+    import nbformat
+    import papermill
+
     output = Path(output)
     output.parent.mkdir(parents=True, exist_ok=True)
     logger = logging.getLogger("papermill")
