@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from wingrock import aircraft, eom, series
+from wingrock import aircraft, eom, expressions, series
 from wingrock.linear import Linearisation
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "generic_fighter.txt"
@@ -106,11 +106,23 @@ def test_lagrange_equals_euler_symbolically_at_linear_order(models):
 
 
 def test_serialisation_round_trip(models):
+    """Every coefficient reads back as the same expression (structurally), and as sympify reads its text."""
     ac, cubic, _ = models
-    again = eom.from_dict(eom.to_dict(cubic, ac.reading))
+    data = eom.to_dict(cubic, ac.reading)
+    again = eom.from_dict(data)
+    local = {str(s): s for s in (*eom.X, eom.a0)}
     for e in eom.EQUATIONS:
-        assert again.terms[e].keys() == cubic.terms[e].keys()
-        assert all(sp.simplify(again.terms[e][m] - c) == 0 for m, c in cubic.terms[e].items())
+        assert again.terms[e] == cubic.terms[e]
+        for m, v in data["equations"][e].items():
+            assert again.terms[e][sp.sympify(m, locals=local)] == sp.sympify(v["coefficient"], locals=local)
+
+
+@pytest.mark.parametrize("text", ["__import__('os').system('true')", "alpha0.func", "sin(alpha0)**0.5",
+                                  "x + alpha0", "[alpha0]", "(lambda: 1)()", "alpha0 +"])
+def test_coefficient_text_outside_the_grammar_is_refused(text):
+    names = {**expressions.FUNCTIONS, "alpha0": eom.a0}
+    with pytest.raises(ValueError):
+        expressions.parse(text, names)
 
 
 def test_taylor_matches_sympy_series():

@@ -119,6 +119,14 @@ def test_eq28_slow_roll_mode(eq10):
     assert same(eq10.c2.coeff(c[2]), 1) and same(eq10.c2.coeff(c[4]), 3 * eq10.omega2**2)
 
 
+def test_serialisation_round_trip(eq10):
+    """The derive_mts cache reads back as the same expressions, and as parse_expr reads each srepr."""
+    data = eq10.to_dict()
+    again = mts.AmplitudeEquations.from_dict(data)
+    assert again == eq10
+    assert all(getattr(again, k) == sp.parse_expr(v, evaluate=False) for k, v in data.items() if v is not None)
+
+
 def test_markdown_rendering(eq10):
     md = eq10.to_markdown()
     for header in ("Eqs. 15-20", "Eqs. 22-23", "Eqs. 25-26", "Eqs. 27-28, 37"):

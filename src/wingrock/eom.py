@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from . import series
+from . import expressions, series
 from .aircraft import Aircraft
 
 a0 = sp.Symbol("alpha0", real=True)
@@ -268,9 +268,9 @@ def to_dict(cubic: CubicModel, reading: str) -> dict:
 
 
 def from_dict(data: dict) -> CubicModel:
-    """Inverse of :func:`to_dict`."""
-    local = {str(s): s for s in (*X, a0)}
-    terms = {e: {sp.sympify(m, locals=local): sp.sympify(v["coefficient"], locals=local)
+    """Inverse of :func:`to_dict` (the text read by :func:`wingrock.expressions.parse`, not evaluated)."""
+    names = {**expressions.FUNCTIONS, **{str(s): s for s in (*X, a0)}}
+    terms = {e: {expressions.parse(m, names): expressions.parse(v["coefficient"], names)
                  for m, v in data["equations"][e].items()} for e in EQUATIONS}
     return CubicModel(terms, data["kinematics"])
 

@@ -51,6 +51,8 @@ from functools import lru_cache
 
 import sympy as sp
 
+from . import expressions
+
 #: Amplitudes of the lateral (A1), longitudinal (A2) and slow roll (A3) modes.
 A1, A2, A3 = sp.symbols("A1 A2 A3", positive=True)
 #: Forced-response coefficients of Eq. 19, kept as symbols inside p_i and q_i as the paper does.
@@ -123,8 +125,8 @@ class AmplitudeEquations:
 
     @classmethod
     def from_dict(cls, data: dict[str, str | None]) -> "AmplitudeEquations":
-        """Inverse of :meth:`to_dict`."""
-        return cls(**{f.name: None if data[f.name] is None else sp.parse_expr(data[f.name], evaluate=False)
+        """Inverse of :meth:`to_dict` (the text read by :func:`wingrock.expressions.parse`, not evaluated)."""
+        return cls(**{f.name: None if data[f.name] is None else expressions.parse(data[f.name], expressions.CONSTRUCTORS)
                       for f in fields(cls)})
 
     def to_markdown(self, title: str = "Amplitude equations (multiple time scales)") -> str:
