@@ -44,6 +44,12 @@ def test_jacobian_equals_finite_difference_of_full_model(models, alpha0_deg):
     np.testing.assert_allclose(J_cubic, J_full, rtol=1e-6, atol=1e-7 * np.abs(J_full).max())
 
 
+def test_jacobian_read_off_the_terms_is_the_symbolic_jacobian(models):
+    _, cubic, _ = models
+    J = cubic.first_order().jacobian(eom.X).subs({s: 0 for s in eom.X})
+    assert all(sp.srepr(a) == sp.srepr(b) for a, b in zip(cubic.jacobian(), J)) and cubic.jacobian().shape == J.shape
+
+
 def test_cubic_error_scales_as_fourth_power(models):
     ac, cubic, _ = models
     x = np.array([0.04, 0.08, 0.02, 0.2, 0.4, 0.1])

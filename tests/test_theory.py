@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from wingrock import aircraft, eom, error_budget, predict, theory
+from wingrock import aircraft, bifurcation, eom, error_budget, predict, theory
 
 DATA = "data/generic_fighter.txt"
 
@@ -40,6 +40,14 @@ def test_error_budget_end_points_pieces_and_vanishing_eps_terms(reading):
     assert abs(gap[1 / 16]) < 2e-3
     assert gap[1 / 64] / gap[1 / 16] == pytest.approx(1 / 4, abs=0.03)
     assert error_budget.p1_of(error_budget.scale_linear_terms(ing, 1.0)) == pytest.approx(budget["exact"], rel=1e-9)
+
+
+def test_derivative_tensors_read_off_the_terms_are_sympys_derivatives_bit_for_bit(reading):
+    ac, cubic, P, hopf = reading
+    for a in (np.radians(hopf), 0.55):
+        fast = error_budget.derivative_tensors(cubic, a)
+        slow = bifurcation.derivative_tensors(list(cubic.first_order().subs(eom.a0, a)), eom.X)
+        assert all(x.shape == y.shape and (x == y).all() for x, y in zip(fast, slow))
 
 
 def test_series_converges_to_the_continued_branch_at_31_deg():

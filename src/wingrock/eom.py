@@ -179,6 +179,14 @@ class CubicModel:
     def coefficient(self, equation: str, monomial: sp.Expr) -> sp.Expr:
         return self.terms[equation].get(monomial, sp.S.Zero)
 
+    def jacobian(self) -> sp.Matrix:
+        """Jacobian of :meth:`first_order` at the trim x = 0, exact in alpha0: rows (beta', phi', theta')
+        select the rates, the others hold the coefficients of the linear monomials. The same expressions as
+        ``first_order().jacobian(X)`` at x = 0, read off the terms instead of differentiated (~1 s)."""
+        n = len(EQUATIONS)
+        return sp.Matrix(2 * n, 2 * n,
+                         lambda i, j: int(j == i + n) if i < n else self.coefficient(EQUATIONS[i - n], X[j]))
+
     def linear(self) -> dict[str, sp.Expr]:
         """Named linear coefficients (omega1^2, eta1, kappa1, ..., nu) of Eqs. 8 and 10."""
         return {n: s * self.coefficient(e, m) for n, (e, m, s) in LINEAR_NAMES.items()}

@@ -33,10 +33,10 @@ import numpy as np
 import scipy.linalg
 from scipy.optimize import brentq
 
-from . import bifurcation, eom
+from . import eom
 from .linear import dutch_roll
 
-__all__ = ["PIECES", "EPS_TERMS", "Ingredients", "ingredients", "p1_of", "error_budget",
+__all__ = ["PIECES", "EPS_TERMS", "Ingredients", "ingredients", "derivative_tensors", "p1_of", "error_budget",
            "scale_linear_terms"]
 
 #: The paper's approximations, in report order.
@@ -70,12 +70,33 @@ class Ingredients:
 
 
 def ingredients(cubic: eom.CubicModel, alpha0_deg: float) -> Ingredients:
-    """The tensors of ``cubic.first_order()`` and its paper names at alpha0."""
+    """The tensors of ``cubic.first_order()`` (:func:`derivative_tensors`) and its paper names at alpha0."""
     a = math.radians(alpha0_deg)
-    f = cubic.first_order().subs(eom.a0, a)
-    A, B, C = bifurcation.derivative_tensors(list(f), eom.X)
     lin = {n: float(e.subs(eom.a0, a)) for n, e in cubic.linear().items()}
-    return Ingredients(A, B, C, math.sqrt(lin["omega1^2"]), lin["kappa1"], math.sqrt(lin["Omega^2"]))
+    return Ingredients(*derivative_tensors(cubic, a), math.sqrt(lin["omega1^2"]), lin["kappa1"],
+                       math.sqrt(lin["Omega^2"]))
+
+
+def derivative_tensors(cubic: eom.CubicModel, alpha0: float):
+    """A, B, C of :func:`wingrock.bifurcation.derivative_tensors` for ``cubic.first_order()`` at the trim and
+    alpha0 (rad), read off the monomials instead of differentiated (~1 s): the entry (i, j, k, ...) of a
+    monomial's equation i is its coefficient evaluated by sympy at alpha0 times the exponent of x_j, then of
+    x_k, ... as each derivative lowers it, multiplied in that order, so the numbers are those of sympy's
+    derivatives bit for bit (the tests compare them)."""
+    n, m = len(eom.X), len(eom.EQUATIONS)
+    tensors = [np.zeros((n,) * (d + 1)) for d in (1, 2, 3)]
+    tensors[0][range(m), range(m, n)] = 1.0  # (beta, phi, theta)' = (beta', phi', theta')
+    for row, equation in enumerate(eom.EQUATIONS, start=m):
+        for monomial, coefficient in cubic.terms[equation].items():
+            powers = monomial.as_powers_dict()
+            exponents = [int(powers.get(s, 0)) for s in eom.X]
+            value = coefficient.subs(eom.a0, alpha0)
+            for order in set(itertools.permutations([j for j, k in enumerate(exponents) for _ in range(k)])):
+                left, entry = list(exponents), value
+                for j in order:
+                    entry, left[j] = entry * left[j], left[j] - 1
+                tensors[len(order) - 1][(row, *order)] = float(entry)
+    return tuple(tensors)
 
 
 def p1_of(ing: Ingredients, exact=frozenset(PIECES)) -> float:

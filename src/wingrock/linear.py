@@ -17,10 +17,8 @@ from . import eom
 
 
 def jacobian_function(cubic: eom.CubicModel):
-    """alpha0 (rad) -> 6x6 Jacobian of Eq. 8 at the trim x = 0."""
-    f = cubic.first_order()
-    J = f.jacobian(eom.X).subs({s: 0 for s in eom.X})
-    return sp.lambdify(eom.a0, J, "numpy")
+    """alpha0 (rad) -> 6x6 Jacobian of Eq. 8 at the trim x = 0 (:meth:`wingrock.eom.CubicModel.jacobian`)."""
+    return sp.lambdify(eom.a0, cubic.jacobian(), "numpy")
 
 
 #: Points of the scan that brackets sign changes before brentq refines them.
