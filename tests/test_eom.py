@@ -131,6 +131,25 @@ def test_coefficient_text_outside_the_grammar_is_refused(text):
         expressions.parse(text, names)
 
 
+@pytest.mark.parametrize("kinematics", ["exact", "eq2"])
+def test_yaw_rate_is_what_solve_gives(kinematics):
+    k = eom.Constants.of(aircraft.parse(DATA, "R1"))
+    psid, (p, _, r) = eom.body_rates(kinematics)
+    solved = sp.solve(sp.Eq(eom.betad, eom.sideslip_rate(k, p, r, eom.phi)), psid)
+    assert solved == [eom.yaw_rate(k, psid, p, r)]
+
+
+def test_series_product_is_the_expanded_product():
+    """mul builds the expanded product term by term where the terms are monomials, and otherwise expands:
+    either way the expression sp.expand gives, structurally (here with exp, a sum in a denominator, a root)."""
+    x, y, a = sp.symbols("x y a")
+    for expr in (sp.sin(a + x) / (sp.cos(a) + y * x) * (x - 2 * y) ** 3, (x + y) * sp.exp(a + x) * sp.exp(y),
+                 (1 + x + sp.cos(a)) ** -2 * sp.sqrt(2 * a + x) * (x * y - 1)):
+        f, g = (series.taylor(e, (x, y), 3) for e in sp.Mul.make_args(expr)[:2])
+        assert series.mul(f, g, 3) == [sp.expand(sum(f[i] * g[k - i] for i in range(k + 1))) for k in range(4)]
+        assert series.expand_product(f[2], g[3]) == sp.expand(f[2] * g[3])
+
+
 def test_taylor_matches_sympy_series():
     x, y, a = sp.symbols("x y a")
     expr = sp.sin(a + x) / (sp.cos(a) + y * x + sp.tan(y)) + (1 + x) ** sp.Rational(1, 2)

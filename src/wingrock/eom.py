@@ -118,6 +118,14 @@ def sideslip_rate(k: Constants, pr, rr, phi_):
     return pr * sp.sin(a0) - rr * sp.cos(a0) + k.gV * phi_ * sp.cos(a0)
 
 
+def yaw_rate(k: Constants, psid, pr, rr) -> sp.Expr:
+    """Eq. 7 solved for psi' = Psi(beta', phi, theta, phi', theta'), with the body rates p, r of
+    :func:`body_rates` (linear in psi'): p sin(alpha0) - r cos(alpha0) + (g/V) phi cos(alpha0) - beta' = a psi' + c
+    = 0 gives psi' = c / -a, the expression ``sympy.solve`` returns (tests compare), without its ~0.4 s."""
+    residual = sideslip_rate(k, pr, rr, phi) - betad
+    return residual.subs(psid, 0) / -sp.diff(residual, psid)
+
+
 def full_model(ac: Aircraft) -> sp.Matrix:
     """dy/dt for y = (beta, phi, theta, p, q, r): Euler's equations with Ixz, exact 3-2-1 kinematics.
 
@@ -147,8 +155,7 @@ def lagrange_equations(ac: Aircraft, kinematics: str = "exact"):
     T = sp.Rational(1, 2) * (k.Ixx * pr**2 + k.Iyy * qr**2 + k.Izz * rr**2 - 2 * k.Ixz * pr * rr)
     L, M, N = moments(ac, k, pr, qr, rr, theta, qr, beta, betad)
     omega = (pr, qr, rr)
-    # Eq. 7 solved for psi' (p and r are linear in psi'): psi' = Psi(beta', phi, theta, phi', theta').
-    psi_rate = sp.solve(sp.Eq(betad, sideslip_rate(k, pr, rr, phi)), psid)[0]
+    psi_rate = yaw_rate(k, psid, pr, rr)
     state_rates = {beta: betad, phi: phid, theta: thetad, betad: betadd, phid: phidd, thetad: thetadd}
     psi_acc = sum(sp.diff(psi_rate, s) * v for s, v in state_rates.items())
     eqs = []
@@ -211,17 +218,17 @@ def derive_cubic(ac: Aircraft, kinematics: str = "exact") -> CubicModel:
     order = 3
     A = [[None] * 3 for _ in range(3)]
     b = []
+    memo = {}  # the equations share most subexpressions: expand each once, to the order of b
     for i, e in enumerate(eqs):
         for j, acc in enumerate(accels):
-            A[i][j] = series.taylor(sp.diff(e, acc), X, order - 1)
-        b.append(series.taylor(-e.xreplace({acc: 0 for acc in accels}), X, order))
-    A0inv = sp.Matrix(3, 3, lambda i, j: A[i][j][0]).inv()
-    sol = [[sp.S.Zero] * 3]  # sol[k][j]: degree-k part of x''_j
+            A[i][j] = series.taylor(sp.diff(e, acc), X, order, memo)[:order]
+        b.append(series.taylor(-e.xreplace({acc: 0 for acc in accels}), X, order, memo))
+    A0inv = sp.Matrix(3, 3, lambda i, j: A[i][j][0]).inv().applyfunc(sp.expand)
+    sol = [[sp.S.Zero] * 3]  # sol[k][j]: degree-k part of x''_j, expanded
     for deg in range(1, order + 1):
-        rhs = sp.Matrix([b[i][deg] - sum(A[i][j][deg - m] * sol[m][j]
-                                         for j in range(3) for m in range(1, deg))
-                         for i in range(3)])
-        sol.append([sp.expand(v) for v in A0inv * rhs])
+        rhs = [sp.Add(b[i][deg], *[-series.expand_product(A[i][j][deg - m], sol[m][j])
+                                   for j in range(3) for m in range(1, deg)]) for i in range(3)]
+        sol.append([sp.Add(*[series.expand_product(A0inv[i, j], rhs[j]) for j in range(3)]) for i in range(3)])
     terms = {}
     for j, name in enumerate(EQUATIONS):
         poly = sp.Poly(sp.Add(*[sol[d][j] for d in range(1, order + 1)]), *X)
@@ -240,7 +247,7 @@ def cubic_from_full(ac: Aircraft) -> list[sp.Expr]:
     k = Constants.of(ac)
     f = full_model(ac)
     psid, (pr, qr, rr) = body_rates("exact")
-    psi_rate = sp.solve(sp.Eq(betad, sideslip_rate(k, pr, rr, phi)), psid)[0]
+    psi_rate = yaw_rate(k, psid, pr, rr)
     to_y = {p: pr.subs(psid, psi_rate), q: qr.subs(psid, psi_rate), r: rr.subs(psid, psi_rate)}
     out = []
     for row in f[:3]:

@@ -19,13 +19,37 @@ Series = list  # [c0, c1, ..., cN], ck homogeneous of degree k in the states
 
 
 def _trim(s: Series, order: int) -> Series:
-    return [sp.expand(c) for c in s[: order + 1]] + [sp.S.Zero] * (order + 1 - len(s))
+    return s[: order + 1] + [sp.S.Zero] * (order + 1 - len(s))
 
 
 def mul(a: Series, b: Series, order: int) -> Series:
-    """Product of two truncated series."""
-    return [sp.expand(sp.Add(*[a[i] * b[k - i] for i in range(k + 1) if a[i] != 0 and b[k - i] != 0]))
+    """Product of two truncated series (of expanded entries, as every series here has).
+
+    Where each term of both is a monomial (numbers, symbols and function values to integer powers), the
+    product of two terms is one, and the sum of these products is already what ``sp.expand`` would make of
+    it: it is built directly, without expand's repeated walks over the result (~1 s of derive_cubic).
+    """
+    if not all(_is_monomial(t) for c in (*a, *b) for t in sp.Add.make_args(c)):
+        return [sp.expand(sp.Add(*[a[i] * b[k - i] for i in range(k + 1) if a[i] != 0 and b[k - i] != 0]))
+                for k in range(order + 1)]
+    terms = [sp.Add.make_args(c) for c in a], [sp.Add.make_args(c) for c in b]
+    return [sp.Add(*[x * y for i in range(k + 1) for x in terms[0][i] for y in terms[1][k - i]])
             for k in range(order + 1)]
+
+
+def expand_product(p, q):
+    """``sp.expand(p * q)`` for expanded p and q (:func:`mul` of two series of degree 0)."""
+    return mul([p], [q], 0)[0]
+
+
+def _is_monomial(term) -> bool:
+    """A product of numbers, symbols and function values (not exp: exp(x) exp(y) = exp(x + y)), each to an
+    integer power: the product of two such terms is another (expand has nothing to do on it)."""
+    for factor in sp.Mul.make_args(term):
+        base, exponent = factor.as_base_exp()
+        if not (exponent.is_Integer and (base.is_Atom or isinstance(base, sp.Function))) or isinstance(base, sp.exp):
+            return False
+    return True
 
 
 def add(*terms: Series) -> Series:
@@ -38,7 +62,7 @@ def scale(a: Series, factor) -> Series:
 
 def _compose(derivs, delta: Series, order: int) -> Series:
     """sum_k derivs[k]/k! * delta^k for a series ``delta`` without constant term."""
-    out = [derivs[0]] + [sp.S.Zero] * order
+    out = [sp.expand(derivs[0])] + [sp.S.Zero] * order
     power = [sp.S.One] + [sp.S.Zero] * order
     for k in range(1, order + 1):
         power = mul(power, delta, order)
@@ -46,15 +70,20 @@ def _compose(derivs, delta: Series, order: int) -> Series:
     return out
 
 
-def taylor(expr: sp.Expr, states, order: int = 3, _memo=None) -> Series:
-    """Truncated Taylor series of ``expr`` about ``states = 0``, graded by total degree."""
-    memo = {} if _memo is None else _memo
+def taylor(expr: sp.Expr, states, order: int = 3, memo: dict | None = None) -> Series:
+    """Truncated Taylor series of ``expr`` about ``states = 0``, graded by total degree.
+
+    ``memo`` holds the series of every subexpression met; pass one dict to the calls on expressions that share
+    subexpressions (the same ``states`` and ``order``) to expand those once. Degree k of the series does not
+    depend on ``order`` >= k, so ``taylor(e, states, n)[:k + 1]`` is the series to order k.
+    """
+    memo = {} if memo is None else memo
     if expr in memo:
         return memo[expr]
     states = tuple(states)
     zero = [sp.S.Zero] * (order + 1)
     if not expr.free_symbols & set(states):
-        out = [expr] + zero[1:]
+        out = [sp.expand(expr)] + zero[1:]
     elif expr in states:
         out = [sp.S.Zero, expr] + zero[2:]
     elif expr.is_Add:
