@@ -231,7 +231,7 @@ def derive_cubic(ac: Aircraft, kinematics: str = "exact") -> CubicModel:
         sol.append([sp.Add(*[series.expand_product(A0inv[i, j], rhs[j]) for j in range(3)]) for i in range(3)])
     terms = {}
     for j, name in enumerate(EQUATIONS):
-        poly = sp.Poly(sp.Add(*[sol[d][j] for d in range(1, order + 1)]), *X)
+        poly = sp.Poly(sp.Add(*[sol[d][j] for d in range(1, order + 1)]), *X, expand=False)  # expanded already
         terms[name] = {sp.Mul(*[s**k for s, k in zip(X, mon)]): sp.nsimplify(c) if c.is_Number else c
                        for mon, c in poly.terms()}
     return CubicModel(terms, kinematics)

@@ -126,8 +126,8 @@ class AmplitudeEquations:
     @classmethod
     def from_dict(cls, data: dict[str, str | None]) -> "AmplitudeEquations":
         """Inverse of :meth:`to_dict` (the text read by :func:`wingrock.expressions.parse`, not evaluated)."""
-        return cls(**{f.name: None if data[f.name] is None else expressions.parse(data[f.name], expressions.CONSTRUCTORS)
-                      for f in fields(cls)})
+        text = {f.name: data[f.name] for f in fields(cls)}
+        return cls(**{k: None if v is None else expressions.parse(v, expressions.CONSTRUCTORS) for k, v in text.items()})
 
     def to_markdown(self, title: str = "Amplitude equations (multiple time scales)") -> str:
         """Markdown with display LaTeX of every equation and coefficient (for formulas.md)."""
@@ -173,8 +173,8 @@ _SECTIONS = [
 
 def _terms(expr, gens) -> dict[tuple, sp.Expr]:
     """{exponents: coefficient} of the polynomial ``expr`` in ``gens``."""
-    expr = sp.expand(expr)
-    return {} if expr == 0 else dict(sp.Poly(expr, *gens).terms())
+    expr = sp.expand(expr)  # once: Poly would expand it again
+    return {} if expr == 0 else dict(sp.Poly(expr, *gens, expand=False).terms())
 
 
 def _moment(a: int, b: int):

@@ -39,7 +39,7 @@ class AircraftNormalForm:
         self.order = order
         terms = {}
         for i, e in enumerate(eom.full_model(ac)):
-            for mon, c in sp.Poly(sp.expand(sp.Add(*series.taylor(e, eom.Y, order))), *eom.Y).terms():
+            for mon, c in sp.Poly(sp.Add(*series.taylor(e, eom.Y, order)), *eom.Y, expand=False).terms():  # expanded
                 terms.setdefault(mon, [0] * len(eom.Y))[i] = c
         mons = sorted(terms)
         self._exponents = np.array(mons, dtype=int)
