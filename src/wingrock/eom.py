@@ -310,9 +310,10 @@ def _root(square):
     return lambda a: math.sqrt(x) if (x := square(a)) >= 0 else math.nan
 
 
-def markdown(cubic: CubicModel, reading: str, angles_deg) -> str:
-    """Eq. 8 for a reader: each coefficient with its monomial and value at the given angles."""
-    values = named_functions(cubic)
+def markdown(cubic: CubicModel, reading: str, angles_deg, values=None) -> str:
+    """Eq. 8 for a reader: each coefficient with its monomial and value at the given angles (``values``:
+    :func:`named_functions` of ``cubic``, made here when not given)."""
+    values = values or named_functions(cubic)
     head = "| name | term | " + " | ".join(f"{a:.1f} deg" for a in angles_deg) + " |"
     rule = "|---|---|" + "---|" * len(angles_deg)
     out = [f"# Equations of motion (Eq. 8), reading {reading}", "",

@@ -11,7 +11,6 @@ import math
 
 import numpy as np
 import sympy as sp
-from scipy.optimize import brentq
 
 from . import eom
 
@@ -29,6 +28,8 @@ def crossings(f, lo: float, hi: float, n_scan: int = N_SCAN) -> list[dict]:
     """Every sign change of f on [lo, hi]: a scan of ``n_scan`` points brackets it, brentq refines it
     to 1e-10. ``f`` may return nan where it is undefined (no bracket is taken across a nan).
     Returns [{"alpha0_deg": x, "direction": "up" | "down"}] in increasing x ("up": - to non-negative)."""
+    from scipy.optimize import brentq  # here: the steps that use this module without root finding skip ~0.2 s
+
     grid = np.linspace(lo, hi, n_scan)
     values = [f(x) for x in grid]
     out = []

@@ -16,7 +16,7 @@ def main(sm):
     alphas = alpha0_grid(sm.params.grid, validity)
     write_table(sm.output.csv, {"alpha0_deg": alphas, **{n: [values[n](math.radians(a)) for a in alphas] for n in names}})
     with open(sm.output.md, "w", encoding="utf-8") as fh:
-        fh.write(eom.markdown(cubic, data["reading"], read_json(sm.input.analysis)["angles"]["cases_deg"]))
+        fh.write(eom.markdown(cubic, data["reading"], read_json(sm.input.analysis)["angles"]["cases_deg"], values))
 
 
 run_step(main, snakemake)  # noqa: F821 - injected by Snakemake
