@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from wingrock import aircraft, eom, series
+from wingrock import aircraft, eom, expressions, series
 from wingrock.linear import Linearisation
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "generic_fighter.txt"
@@ -42,6 +42,12 @@ def test_jacobian_equals_finite_difference_of_full_model(models, alpha0_deg):
     T = np.column_stack([(np.array(to_x(*(h * e))) - np.array(to_x(*(-h * e)))) / (2 * h) for e in eye])
     J_full = T @ J_y @ np.linalg.inv(T)
     np.testing.assert_allclose(J_cubic, J_full, rtol=1e-6, atol=1e-7 * np.abs(J_full).max())
+
+
+def test_jacobian_read_off_the_terms_is_the_symbolic_jacobian(models):
+    _, cubic, _ = models
+    J = cubic.first_order().jacobian(eom.X).subs({s: 0 for s in eom.X})
+    assert all(sp.srepr(a) == sp.srepr(b) for a, b in zip(cubic.jacobian(), J)) and cubic.jacobian().shape == J.shape
 
 
 def test_cubic_error_scales_as_fourth_power(models):
@@ -106,11 +112,42 @@ def test_lagrange_equals_euler_symbolically_at_linear_order(models):
 
 
 def test_serialisation_round_trip(models):
+    """Every coefficient reads back as the same expression (structurally), and as sympify reads its text."""
     ac, cubic, _ = models
-    again = eom.from_dict(eom.to_dict(cubic, ac.reading))
+    data = eom.to_dict(cubic, ac.reading)
+    again = eom.from_dict(data)
+    local = {str(s): s for s in (*eom.X, eom.a0)}
     for e in eom.EQUATIONS:
-        assert again.terms[e].keys() == cubic.terms[e].keys()
-        assert all(sp.simplify(again.terms[e][m] - c) == 0 for m, c in cubic.terms[e].items())
+        assert again.terms[e] == cubic.terms[e]
+        for m, v in data["equations"][e].items():
+            assert again.terms[e][sp.sympify(m, locals=local)] == sp.sympify(v["coefficient"], locals=local)
+
+
+@pytest.mark.parametrize("text", ["__import__('os').system('true')", "alpha0.func", "sin(alpha0)**0.5",
+                                  "x + alpha0", "[alpha0]", "(lambda: 1)()", "alpha0 +"])
+def test_coefficient_text_outside_the_grammar_is_refused(text):
+    names = {**expressions.FUNCTIONS, "alpha0": eom.a0}
+    with pytest.raises(ValueError):
+        expressions.parse(text, names)
+
+
+@pytest.mark.parametrize("kinematics", ["exact", "eq2"])
+def test_yaw_rate_is_what_solve_gives(kinematics):
+    k = eom.Constants.of(aircraft.parse(DATA, "R1"))
+    psid, (p, _, r) = eom.body_rates(kinematics)
+    solved = sp.solve(sp.Eq(eom.betad, eom.sideslip_rate(k, p, r, eom.phi)), psid)
+    assert solved == [eom.yaw_rate(k, psid, p, r)]
+
+
+def test_series_product_is_the_expanded_product():
+    """mul builds the expanded product term by term where the terms are monomials, and otherwise expands:
+    either way the expression sp.expand gives, structurally (here with exp, a sum in a denominator, a root)."""
+    x, y, a = sp.symbols("x y a")
+    for expr in (sp.sin(a + x) / (sp.cos(a) + y * x) * (x - 2 * y) ** 3, (x + y) * sp.exp(a + x) * sp.exp(y),
+                 (1 + x + sp.cos(a)) ** -2 * sp.sqrt(2 * a + x) * (x * y - 1)):
+        f, g = (series.taylor(e, (x, y), 3) for e in sp.Mul.make_args(expr)[:2])
+        assert series.mul(f, g, 3) == [sp.expand(sum(f[i] * g[k - i] for i in range(k + 1))) for k in range(4)]
+        assert series.expand_product(f[2], g[3]) == sp.expand(f[2] * g[3])
 
 
 def test_taylor_matches_sympy_series():

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from . import series
+from . import expressions, series
 from .aircraft import Aircraft
 
 a0 = sp.Symbol("alpha0", real=True)
@@ -118,6 +118,14 @@ def sideslip_rate(k: Constants, pr, rr, phi_):
     return pr * sp.sin(a0) - rr * sp.cos(a0) + k.gV * phi_ * sp.cos(a0)
 
 
+def yaw_rate(k: Constants, psid, pr, rr) -> sp.Expr:
+    """Eq. 7 solved for psi' = Psi(beta', phi, theta, phi', theta'), with the body rates p, r of
+    :func:`body_rates` (linear in psi'): p sin(alpha0) - r cos(alpha0) + (g/V) phi cos(alpha0) - beta' = a psi' + c
+    = 0 gives psi' = c / -a, the expression ``sympy.solve`` returns (tests compare), without its ~0.4 s."""
+    residual = sideslip_rate(k, pr, rr, phi) - betad
+    return residual.subs(psid, 0) / -sp.diff(residual, psid)
+
+
 def full_model(ac: Aircraft) -> sp.Matrix:
     """dy/dt for y = (beta, phi, theta, p, q, r): Euler's equations with Ixz, exact 3-2-1 kinematics.
 
@@ -147,8 +155,7 @@ def lagrange_equations(ac: Aircraft, kinematics: str = "exact"):
     T = sp.Rational(1, 2) * (k.Ixx * pr**2 + k.Iyy * qr**2 + k.Izz * rr**2 - 2 * k.Ixz * pr * rr)
     L, M, N = moments(ac, k, pr, qr, rr, theta, qr, beta, betad)
     omega = (pr, qr, rr)
-    # Eq. 7 solved for psi' (p and r are linear in psi'): psi' = Psi(beta', phi, theta, phi', theta').
-    psi_rate = sp.solve(sp.Eq(betad, sideslip_rate(k, pr, rr, phi)), psid)[0]
+    psi_rate = yaw_rate(k, psid, pr, rr)
     state_rates = {beta: betad, phi: phid, theta: thetad, betad: betadd, phid: phidd, thetad: thetadd}
     psi_acc = sum(sp.diff(psi_rate, s) * v for s, v in state_rates.items())
     eqs = []
@@ -179,6 +186,14 @@ class CubicModel:
     def coefficient(self, equation: str, monomial: sp.Expr) -> sp.Expr:
         return self.terms[equation].get(monomial, sp.S.Zero)
 
+    def jacobian(self) -> sp.Matrix:
+        """Jacobian of :meth:`first_order` at the trim x = 0, exact in alpha0: rows (beta', phi', theta')
+        select the rates, the others hold the coefficients of the linear monomials. The same expressions as
+        ``first_order().jacobian(X)`` at x = 0, read off the terms instead of differentiated (~1 s)."""
+        n = len(EQUATIONS)
+        return sp.Matrix(2 * n, 2 * n,
+                         lambda i, j: int(j == i + n) if i < n else self.coefficient(EQUATIONS[i - n], X[j]))
+
     def linear(self) -> dict[str, sp.Expr]:
         """Named linear coefficients (omega1^2, eta1, kappa1, ..., nu) of Eqs. 8 and 10."""
         return {n: s * self.coefficient(e, m) for n, (e, m, s) in LINEAR_NAMES.items()}
@@ -203,20 +218,20 @@ def derive_cubic(ac: Aircraft, kinematics: str = "exact") -> CubicModel:
     order = 3
     A = [[None] * 3 for _ in range(3)]
     b = []
+    memo = {}  # the equations share most subexpressions: expand each once, to the order of b
     for i, e in enumerate(eqs):
         for j, acc in enumerate(accels):
-            A[i][j] = series.taylor(sp.diff(e, acc), X, order - 1)
-        b.append(series.taylor(-e.xreplace({acc: 0 for acc in accels}), X, order))
-    A0inv = sp.Matrix(3, 3, lambda i, j: A[i][j][0]).inv()
-    sol = [[sp.S.Zero] * 3]  # sol[k][j]: degree-k part of x''_j
+            A[i][j] = series.taylor(sp.diff(e, acc), X, order, memo)[:order]
+        b.append(series.taylor(-e.xreplace({acc: 0 for acc in accels}), X, order, memo))
+    A0inv = sp.Matrix(3, 3, lambda i, j: A[i][j][0]).inv().applyfunc(sp.expand)
+    sol = [[sp.S.Zero] * 3]  # sol[k][j]: degree-k part of x''_j, expanded
     for deg in range(1, order + 1):
-        rhs = sp.Matrix([b[i][deg] - sum(A[i][j][deg - m] * sol[m][j]
-                                         for j in range(3) for m in range(1, deg))
-                         for i in range(3)])
-        sol.append([sp.expand(v) for v in A0inv * rhs])
+        rhs = [sp.Add(b[i][deg], *[-series.expand_product(A[i][j][deg - m], sol[m][j])
+                                   for j in range(3) for m in range(1, deg)]) for i in range(3)]
+        sol.append([sp.Add(*[series.expand_product(A0inv[i, j], rhs[j]) for j in range(3)]) for i in range(3)])
     terms = {}
     for j, name in enumerate(EQUATIONS):
-        poly = sp.Poly(sp.Add(*[sol[d][j] for d in range(1, order + 1)]), *X)
+        poly = sp.Poly(sp.Add(*[sol[d][j] for d in range(1, order + 1)]), *X, expand=False)  # expanded already
         terms[name] = {sp.Mul(*[s**k for s, k in zip(X, mon)]): sp.nsimplify(c) if c.is_Number else c
                        for mon, c in poly.terms()}
     return CubicModel(terms, kinematics)
@@ -232,7 +247,7 @@ def cubic_from_full(ac: Aircraft) -> list[sp.Expr]:
     k = Constants.of(ac)
     f = full_model(ac)
     psid, (pr, qr, rr) = body_rates("exact")
-    psi_rate = sp.solve(sp.Eq(betad, sideslip_rate(k, pr, rr, phi)), psid)[0]
+    psi_rate = yaw_rate(k, psid, pr, rr)
     to_y = {p: pr.subs(psid, psi_rate), q: qr.subs(psid, psi_rate), r: rr.subs(psid, psi_rate)}
     out = []
     for row in f[:3]:
@@ -268,9 +283,9 @@ def to_dict(cubic: CubicModel, reading: str) -> dict:
 
 
 def from_dict(data: dict) -> CubicModel:
-    """Inverse of :func:`to_dict`."""
-    local = {str(s): s for s in (*X, a0)}
-    terms = {e: {sp.sympify(m, locals=local): sp.sympify(v["coefficient"], locals=local)
+    """Inverse of :func:`to_dict` (the text read by :func:`wingrock.expressions.parse`, not evaluated)."""
+    names = {**expressions.FUNCTIONS, **{str(s): s for s in (*X, a0)}}
+    terms = {e: {expressions.parse(m, names): expressions.parse(v["coefficient"], names)
                  for m, v in data["equations"][e].items()} for e in EQUATIONS}
     return CubicModel(terms, data["kinematics"])
 
@@ -295,9 +310,10 @@ def _root(square):
     return lambda a: math.sqrt(x) if (x := square(a)) >= 0 else math.nan
 
 
-def markdown(cubic: CubicModel, reading: str, angles_deg) -> str:
-    """Eq. 8 for a reader: each coefficient with its monomial and value at the given angles."""
-    values = named_functions(cubic)
+def markdown(cubic: CubicModel, reading: str, angles_deg, values=None) -> str:
+    """Eq. 8 for a reader: each coefficient with its monomial and value at the given angles (``values``:
+    :func:`named_functions` of ``cubic``, made here when not given)."""
+    values = values or named_functions(cubic)
     head = "| name | term | " + " | ".join(f"{a:.1f} deg" for a in angles_deg) + " |"
     rule = "|---|---|" + "---|" * len(angles_deg)
     out = [f"# Equations of motion (Eq. 8), reading {reading}", "",

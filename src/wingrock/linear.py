@@ -11,16 +11,13 @@ import math
 
 import numpy as np
 import sympy as sp
-from scipy.optimize import brentq
 
 from . import eom
 
 
 def jacobian_function(cubic: eom.CubicModel):
-    """alpha0 (rad) -> 6x6 Jacobian of Eq. 8 at the trim x = 0."""
-    f = cubic.first_order()
-    J = f.jacobian(eom.X).subs({s: 0 for s in eom.X})
-    return sp.lambdify(eom.a0, J, "numpy")
+    """alpha0 (rad) -> 6x6 Jacobian of Eq. 8 at the trim x = 0 (:meth:`wingrock.eom.CubicModel.jacobian`)."""
+    return sp.lambdify(eom.a0, cubic.jacobian(), "numpy")
 
 
 #: Points of the scan that brackets sign changes before brentq refines them.
@@ -31,6 +28,8 @@ def crossings(f, lo: float, hi: float, n_scan: int = N_SCAN) -> list[dict]:
     """Every sign change of f on [lo, hi]: a scan of ``n_scan`` points brackets it, brentq refines it
     to 1e-10. ``f`` may return nan where it is undefined (no bracket is taken across a nan).
     Returns [{"alpha0_deg": x, "direction": "up" | "down"}] in increasing x ("up": - to non-negative)."""
+    from scipy.optimize import brentq  # here: the steps that use this module without root finding skip ~0.2 s
+
     grid = np.linspace(lo, hi, n_scan)
     values = [f(x) for x in grid]
     out = []
