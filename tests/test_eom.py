@@ -50,6 +50,13 @@ def test_jacobian_read_off_the_terms_is_the_symbolic_jacobian(models):
     assert all(sp.srepr(a) == sp.srepr(b) for a, b in zip(cubic.jacobian(), J)) and cubic.jacobian().shape == J.shape
 
 
+def test_named_functions_are_the_lambdified_coefficients(models):
+    _, cubic, _ = models
+    values, named, a = eom.named_functions(cubic), cubic.named(), math.radians(31.0)
+    assert values["omega1"](a) == math.sqrt(sp.lambdify(eom.a0, named["omega1^2"], "math")(a))
+    assert all(values[n](a) == sp.lambdify(eom.a0, e, "math")(a) for n, e in named.items() if "^2" not in n)
+
+
 def test_cubic_error_scales_as_fourth_power(models):
     ac, cubic, _ = models
     x = np.array([0.04, 0.08, 0.02, 0.2, 0.4, 0.1])

@@ -417,7 +417,7 @@ def hopf_continuation(states, rhs, parameter, alpha_range_deg, orbit_range_deg=N
                         max_line=max_line)
 
     # Reference values of f for the check of the generated file (fixed seed).
-    f = sp.lambdify([states, parameter], list(rhs), "numpy")
+    f = sp.lambdify([states, parameter], list(rhs), "numpy", docstring_limit=0)
     rng = np.random.default_rng(0)
     checks = []
     for value in (lo, 0.5 * (lo + hi), hi):

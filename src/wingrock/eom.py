@@ -299,9 +299,10 @@ def named_functions(cubic: CubicModel):
     """{paper name: f(alpha0 in rad)} for omega1, Omega (nan where their square is negative) and every named
     coefficient."""
     named = cubic.named()
-    out = {n: sp.lambdify(a0, e, "math") for n, e in named.items() if "^2" not in n}
+    # docstring_limit=0: the same functions without printing each expression once more for its docstring
+    out = {n: sp.lambdify(a0, e, "math", docstring_limit=0) for n, e in named.items() if "^2" not in n}
     for name, square in (("omega1", "omega1^2"), ("Omega", "Omega^2")):
-        out[name] = _root(sp.lambdify(a0, named[square], "math"))
+        out[name] = _root(sp.lambdify(a0, named[square], "math", docstring_limit=0))
     return out
 
 

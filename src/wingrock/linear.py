@@ -17,7 +17,7 @@ from . import eom
 
 def jacobian_function(cubic: eom.CubicModel):
     """alpha0 (rad) -> 6x6 Jacobian of Eq. 8 at the trim x = 0 (:meth:`wingrock.eom.CubicModel.jacobian`)."""
-    return sp.lambdify(eom.a0, cubic.jacobian(), "numpy")
+    return sp.lambdify(eom.a0, cubic.jacobian(), "numpy", docstring_limit=0)  # no printed docstring
 
 
 #: Points of the scan that brackets sign changes before brentq refines them.
@@ -69,7 +69,7 @@ class Linearisation:
     def __init__(self, cubic: eom.CubicModel):
         self._J = jacobian_function(cubic)
         lin = cubic.linear()
-        self._named = {n: sp.lambdify(eom.a0, e) for n, e in lin.items()}
+        self._named = {n: sp.lambdify(eom.a0, e, docstring_limit=0) for n, e in lin.items()}
 
     def matrix(self, alpha0_deg: float) -> np.ndarray:
         return np.asarray(self._J(math.radians(alpha0_deg)), dtype=float)

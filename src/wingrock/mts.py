@@ -126,8 +126,9 @@ class AmplitudeEquations:
     @classmethod
     def from_dict(cls, data: dict[str, str | None]) -> "AmplitudeEquations":
         """Inverse of :meth:`to_dict` (the text read by :func:`wingrock.expressions.parse`, not evaluated)."""
-        text = {f.name: data[f.name] for f in fields(cls)}
-        return cls(**{k: None if v is None else expressions.parse(v, expressions.CONSTRUCTORS) for k, v in text.items()})
+        names = expressions.CONSTRUCTORS
+        return cls(**{f.name: None if data[f.name] is None else expressions.parse(data[f.name], names)
+                      for f in fields(cls)})
 
     def to_markdown(self, title: str = "Amplitude equations (multiple time scales)") -> str:
         """Markdown with display LaTeX of every equation and coefficient (for formulas.md)."""

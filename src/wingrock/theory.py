@@ -43,7 +43,7 @@ class AircraftNormalForm:
                 terms.setdefault(mon, [0] * len(eom.Y))[i] = c
         mons = sorted(terms)
         self._exponents = np.array(mons, dtype=int)
-        self._coefficients = sp.lambdify(eom.a0, sp.Matrix([terms[m] for m in mons]), "numpy")
+        self._coefficients = sp.lambdify(eom.a0, sp.Matrix([terms[m] for m in mons]), "numpy", docstring_limit=0)
 
     def field(self, alpha0_deg: float) -> normal_form.PolynomialField:
         """The Taylor polynomial of the full model at alpha0."""
