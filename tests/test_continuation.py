@@ -203,6 +203,26 @@ def test_six_state_amplitudes_match_simulation(six):
 # -- interface: CSV, files, errors, determinism ---------------------------------------
 
 
+def test_extrema_of_one_spline_for_all_states_are_those_of_one_spline_each():
+    """The orbit measures take one periodic spline through every state; per state it is bit for bit the spline
+    of that state alone (here a three-state orbit with harmonics, unevenly sampled, in single precision)."""
+    from scipy.interpolate import CubicSpline
+
+    t = np.sort(np.random.default_rng(1).uniform(0, 7.3, 60))
+    t = np.concatenate([[0.0], t, [7.3]])
+    w = 2 * np.pi * t / 7.3
+    x = np.column_stack([np.sin(w) + 0.3 * np.cos(3 * w), 0.1 + np.cos(w) ** 3, np.sin(2 * w) * np.cos(w)])
+    profile = np.column_stack([t, x]).astype(np.float32).astype(float)  # as AUTO stores it
+    lo, hi = C._spline_extrema(profile)
+    tn = profile[:, 0] / profile[-1, 0]
+    for j in range(3):
+        xj = profile[:, j + 1].copy()
+        xj[-1] = xj[0]
+        s = CubicSpline(tn, xj, bc_type="periodic")
+        v = s(np.concatenate([tn, s.derivative().roots(extrapolate=False)]))
+        assert (lo[j], hi[j]) == (v.min(), v.max())
+
+
 def test_csv_columns_and_precision(supercritical, tmp_path):
     r = supercritical
     path = tmp_path / "orbits.csv"

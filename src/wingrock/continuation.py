@@ -358,19 +358,16 @@ def _run_auto(ode_path: str, job: dict, timeout: float | None) -> dict:
 
 def _spline_extrema(profile: np.ndarray):
     """Max and min of each state over one period, from a periodic cubic
-    spline through AUTO's orbit profile (columns t, x1..xn)."""
+    spline through AUTO's orbit profile (columns t, x1..xn): one spline for
+    all states (per state the numbers of a spline of its own, ~3x faster),
+    evaluated at the nodes and at the roots of its derivative."""
     t = profile[:, 0] / profile[-1, 0]
     keep = np.concatenate([[True], np.diff(t) > 0])
     t, x = t[keep], profile[keep, 1:].copy()
     x[-1] = x[0]  # close the orbit exactly (single-precision storage)
-    lo, hi = [], []
-    for j in range(x.shape[1]):
-        s = CubicSpline(t, x[:, j], bc_type="periodic")
-        tc = np.concatenate([t, s.derivative().roots(extrapolate=False)])
-        v = s(tc)
-        lo.append(v.min())
-        hi.append(v.max())
-    return np.array(lo), np.array(hi)
+    s = CubicSpline(t, x, bc_type="periodic")
+    v = [s(np.concatenate([t, roots]))[:, j] for j, roots in enumerate(s.derivative().roots(extrapolate=False))]
+    return np.array([vj.min() for vj in v]), np.array([vj.max() for vj in v])
 
 
 # -- public entry point --------------------------------------------------------------
