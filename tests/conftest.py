@@ -1,21 +1,42 @@
-"""Shared fixtures: the repository root, the git-ignored output folder and pipeline builds.
+"""Shared fixtures: the repository root, the git-ignored output folder, pipeline builds and the paper's aircraft.
 
-The default aircraft is built once per session (`pipeline`): the figure tests compare it with the baselines,
-and the other end-to-end tests (test aircraft, bad inputs) run in the same working directory, so that they
-also check that the default aircraft's results survive them.
+Pipeline builds. The default aircraft is built once per session (`pipeline`): the figure tests compare it with
+the baselines, and the other end-to-end tests (a test aircraft, bad inputs) run in the same working directory,
+so that they also check that the default aircraft's results survive them. The builds are Snakemake processes
+(``-c2``) started in the background as soon as collection shows that a selected test needs them
+(:func:`pytest_collection_finish`), so that they run while the unit tests run; the tests that need a build
+are moved behind the others (:func:`pytest_collection_modifyitems`) and wait for it in their fixture:
+
+* ``pipeline``: the default aircraft, every figure, summary and report (:data:`BUILD_TARGETS`);
+* ``second_pipeline``: a second clean build of the same targets in its own folder (the determinism test);
+* ``regime_builds``: the test aircraft of tests/data/ with a small configuration (:data:`SMALL`), the first
+  in the default build's folder after it (its results must come out untouched), the others in their own;
+* ``pipeline_idle``: the default build's folder once every build in it has finished (for tests that run
+  Snakemake there themselves).
+
+A selection without these fixtures (``pytest tests/test_mts.py``) starts no build.
+
+The paper's aircraft (`appendix`): the parsed data file, Eq. 8, the full model, the MTS predictor and the Hopf
+point of each reading, derived once per session for the modules that check them (derive_cubic alone takes
+about 4 s a reading).
 """
 
 import importlib.util
+import os
 import shutil
+import signal
 import subprocess
 import sys
+import threading
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 import yaml
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 OUTPUT_DIR = REPO_ROOT / "tests" / "_output"
+DATA = REPO_ROOT / "data" / "generic_fighter.txt"
 # Read-only inputs a pipeline run needs, linked into each Snakemake working directory.
 PIPELINE_INPUTS = ("Snakefile", "workflow", "config", "data", "tests")
 #: Everything a reader compares for the default aircraft: figures, their data, executed notebooks, the summary
@@ -25,6 +46,40 @@ FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig_bifurcation")
 BUILD_TARGETS = [*(f"{DEFAULT}/{d}/{n}.{e}" for n in FIGURES for d, e in
                    (("figures", "png"), ("figures", "pdf"), ("figures", "csv"), ("notebooks", "ipynb"))),
                  f"{DEFAULT}/summary.json", f"{DEFAULT}/report/replication.md"]
+#: Not collected: tests/_output/ holds the pipeline builds, whose working directories link tests/ back (the test
+#: aircraft), so that collecting it would recurse without end on any run after the first.
+collect_ignore = ["_output"]
+#: The small configuration of the test aircraft builds (merged over config/config.yaml): one reading, 100 s
+#: simulations, a coarse alpha0 grid, no sweep, the orders of the theory at 8 branch points.
+SMALL = {"readings": ["R1"], "reading": "R1", "alpha0_grid": {"points": 41},
+         "simulation": {"t_end_s": 100.0, "window_s": 20.0},
+         "continuation": {"sweep_deg": []}, "theory": {"branch_points": 8}}
+#: test aircraft (tests/data/<name>.txt) -> its regime (each file's header says which term was changed to get it).
+REGIME_AIRCRAFT = {"supercritical_fighter": "supercritical", "subcritical_fighter": "subcritical",
+                   "stable_fighter": "no_onset"}
+
+
+def _link_inputs(workdir):
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    for name in PIPELINE_INPUTS:
+        if not (workdir / name).exists():
+            (workdir / name).symlink_to(REPO_ROOT / name)
+    return workdir
+
+
+def _snakemake_command(workdir, targets, config_overrides=None, extra_args=()):
+    cmd = [sys.executable, "-m", "snakemake", "-c2", "--directory", str(workdir)]
+    if config_overrides:
+        overrides = Path(workdir) / "config_overrides.yaml"
+        overrides.write_text(yaml.safe_dump(config_overrides))
+        cmd += ["--configfile", str(overrides)]
+    return [*cmd, *extra_args, *targets]
+
+
+def _failure(proc, cmd):
+    return (f"snakemake failed ({proc.returncode}): {' '.join(cmd)}\n"
+            f"{proc.stdout[-3000:]}\n{proc.stderr[-5000:]}")
 
 
 def run_snakemake(workdir, targets, config_overrides=None, extra_args=(), check=True):
@@ -36,22 +91,126 @@ def run_snakemake(workdir, targets, config_overrides=None, extra_args=(), check=
     config/config.yaml. Returns the finished process; a failed run fails the calling test with the
     end of Snakemake's output (unless ``check`` is false).
     """
-    workdir = Path(workdir)
-    workdir.mkdir(parents=True, exist_ok=True)
-    for name in PIPELINE_INPUTS:
-        if not (workdir / name).exists():
-            (workdir / name).symlink_to(REPO_ROOT / name)
-    cmd = [sys.executable, "-m", "snakemake", "-c2", "--directory", str(workdir)]
-    if config_overrides:
-        overrides = workdir / "config_overrides.yaml"
-        overrides.write_text(yaml.safe_dump(config_overrides))
-        cmd += ["--configfile", str(overrides)]
-    cmd += [*extra_args, *targets]
+    workdir = _link_inputs(workdir)
+    cmd = _snakemake_command(workdir, targets, config_overrides, extra_args)
     proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True)
     if check and proc.returncode != 0:
-        pytest.fail(f"snakemake failed ({proc.returncode}): {' '.join(cmd)}\n"
-                    f"{proc.stdout[-3000:]}\n{proc.stderr[-5000:]}")
+        pytest.fail(_failure(proc, cmd))
     return proc
+
+
+def snapshot(directory):
+    """{relative path: bytes} of every file under ``directory`` (to show that a run left them alone)."""
+    directory = Path(directory)
+    return {p.relative_to(directory): p.read_bytes() for p in sorted(directory.rglob("*")) if p.is_file()}
+
+
+class Build:
+    """One pipeline build, run by ``run_snakemake`` in a thread of its own.
+
+    ``name`` is its folder tests/_output/<name>/, emptied first, unless ``after`` (another Build) names the
+    build whose folder it shares: it then starts when that one has finished successfully, and first takes
+    a snapshot of that build's results (``before``) for the test to compare with afterwards.
+    """
+
+    def __init__(self, name, targets, config_overrides=None, after=None):
+        self.name, self.targets, self.config_overrides, self.after = name, targets, config_overrides, after
+        self.workdir = after.workdir if after else OUTPUT_DIR / name
+        self.before = None
+        self._thread, self._popen, self._proc, self._cmd, self._error = None, None, None, None, None
+        self._stopped = False
+        self._lock = threading.Lock()
+
+    @property
+    def started(self):
+        return self._thread is not None
+
+    def start(self):
+        with self._lock:
+            if self._thread is None:
+                self._thread = threading.Thread(target=self._run, name=f"build {self.name}", daemon=True)
+                self._thread.start()
+        return self
+
+    def _run(self):
+        try:
+            if self.after:
+                if not self.after.finished_ok():
+                    self._error = f"not started: the build {self.after.name} it follows failed"
+                    return
+                self.before = snapshot(self.workdir / DEFAULT)
+            else:
+                shutil.rmtree(self.workdir, ignore_errors=True)
+            _link_inputs(self.workdir)
+            self._cmd = _snakemake_command(self.workdir, self.targets, self.config_overrides)
+            with self._lock:
+                if self._stopped:
+                    self._error = "stopped at the end of the session"
+                    return
+                # a session of its own, so that stop() reaches Snakemake's jobs as well
+                self._popen = subprocess.Popen(self._cmd, cwd=self.workdir, stdout=subprocess.PIPE,
+                                               stderr=subprocess.PIPE, text=True, start_new_session=True)
+            out, err = self._popen.communicate()
+            self._proc = subprocess.CompletedProcess(self._cmd, self._popen.returncode, out, err)
+        except Exception as err:  # reported to the test that waits for the build
+            self._error = f"{type(err).__name__}: {err}"
+
+    def stop(self):
+        """End the build if it still runs (the session ends without waiting for it), with its jobs."""
+        with self._lock:
+            self._stopped = True
+            if self._popen is not None and self._popen.poll() is None:
+                os.killpg(self._popen.pid, signal.SIGTERM)
+
+    def finished_ok(self):
+        """Wait for the build; True if Snakemake finished with status 0."""
+        self.start()._thread.join()
+        return self._error is None and self._proc.returncode == 0
+
+    def wait(self):
+        """The build's working directory once it has finished; a failed build fails the calling test."""
+        if not self.finished_ok():
+            pytest.fail(f"build {self.name}: {self._error}" if self._error else _failure(self._proc, self._cmd))
+        return self.workdir
+
+
+PIPELINE = Build("pipeline", BUILD_TARGETS)
+SECOND_PIPELINE = Build("pipeline_again", BUILD_TARGETS)
+REGIME_BUILDS = {name: Build(f"aircraft_{name}", [], {**SMALL, "aircraft": f"tests/data/{name}.txt"},
+                             after=PIPELINE if i == 0 else None)
+                 for i, name in enumerate(REGIME_AIRCRAFT)}
+#: fixture -> the builds it waits for, in the order they are started.
+BUILDS_OF = {"pipeline": [PIPELINE], "second_pipeline": [SECOND_PIPELINE],
+             "regime_builds": [PIPELINE, *REGIME_BUILDS.values()], "pipeline_idle": [PIPELINE]}
+#: fixture -> place in the run order (0: tests without a build; the others after them in this order).
+STAGE = {"pipeline": 1, "second_pipeline": 2, "regime_builds": 3, "pipeline_idle": 4}
+
+
+def _stage(item):
+    return max((STAGE.get(f, 0) for f in getattr(item, "fixturenames", ())), default=0)
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_collection_modifyitems(session, config, items):
+    """Tests without a build first, then those waiting for one (stable: the order within each stays)."""
+    items.sort(key=_stage)
+
+
+def pytest_collection_finish(session):
+    """Start every build a selected test needs, the default build first."""
+    if session.config.option.collectonly:
+        return
+    needed = {f for item in session.items for f in getattr(item, "fixturenames", ())}
+    for fixture, builds in BUILDS_OF.items():
+        if fixture in needed:
+            for build in builds:
+                build.start()
+
+
+def pytest_sessionfinish(session):
+    """A build nobody waited for (a failure with -x, an interrupt) is stopped, not left running."""
+    for build in (PIPELINE, SECOND_PIPELINE, *REGIME_BUILDS.values()):
+        build.stop()
 
 
 @pytest.fixture(scope="session")
@@ -78,17 +237,60 @@ def fresh_dir(output_dir):
 
 
 @pytest.fixture(scope="session")
-def pipeline(fresh_dir):
+def pipeline():
     """The working directory of one full build of the default aircraft (every figure, summary, report)."""
-    workdir = fresh_dir("pipeline")
-    run_snakemake(workdir, BUILD_TARGETS)
-    return workdir
+    return PIPELINE.wait()
 
 
-def snapshot(directory):
-    """{relative path: bytes} of every file under ``directory`` (to show that a run left them alone)."""
-    directory = Path(directory)
-    return {p.relative_to(directory): p.read_bytes() for p in sorted(directory.rglob("*")) if p.is_file()}
+@pytest.fixture(scope="session")
+def second_pipeline(pipeline):
+    """The working directory of a second clean build of the same targets, made in a folder of its own."""
+    return SECOND_PIPELINE.wait()
+
+
+@pytest.fixture(scope="session")
+def regime_builds(pipeline):
+    """{test aircraft: its results folder} once each is built with :data:`SMALL`; the first is built in the
+    default build's working directory, whose results must come out of it untouched."""
+    for build in REGIME_BUILDS.values():
+        build.wait()
+    first = next(iter(REGIME_BUILDS.values()))
+    assert snapshot(pipeline / DEFAULT) == first.before, \
+        "a test aircraft's build changed the default aircraft's results"
+    return {name: build.workdir / "results" / name for name, build in REGIME_BUILDS.items()}
+
+
+@pytest.fixture(scope="session")
+def pipeline_idle(pipeline):
+    """The default build's working directory once no build runs in it any more."""
+    for build in REGIME_BUILDS.values():
+        if build.started and build.workdir == pipeline:
+            build.finished_ok()  # its failure is reported by regime_builds
+    return pipeline
+
+
+@pytest.fixture(scope="session")
+def appendix():
+    """The paper's aircraft per reading, built on first use: ``appendix("R1")`` has ``ac`` (parsed data
+    file), ``cubic`` (Eq. 8), ``full`` (the full model), ``predictor`` (wingrock.predict.Predictor),
+    ``linear`` (its Linearisation) and ``hopf`` (the eigenvalue onset in the validity range, deg). Shared by
+    every module that checks these objects: do not modify them."""
+    from wingrock import aircraft, eom, predict
+
+    cache = {}
+
+    def get(reading):
+        if reading not in cache:
+            ac = aircraft.parse(DATA, reading)
+            cubic = eom.derive_cubic(ac)
+            predictor = predict.Predictor(ac, cubic)
+            linear = predictor.linear
+            cache[reading] = SimpleNamespace(
+                ac=ac, cubic=cubic, full=eom.full_model(ac), predictor=predictor, linear=linear,
+                hopf=linear.onset(ac.validity["alpha0_min"], ac.validity["alpha0_max"]))
+        return cache[reading]
+
+    return get
 
 
 @pytest.fixture(scope="session")

@@ -1,28 +1,25 @@
 """The continued wing-rock branch of the appendix aircraft against eigenvalues and long simulations."""
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from wingrock import aircraft, cases, continuation, eom, signals, simulate
-from wingrock.linear import Linearisation
-
-DATA = Path(__file__).resolve().parents[1] / "data" / "generic_fighter.txt"
+from wingrock import cases, continuation, eom, signals, simulate
 
 
 @pytest.fixture(scope="module")
-def branch():
-    ac = aircraft.parse(DATA, "R1")
-    res = continuation.hopf_continuation(eom.Y, eom.as_floats(eom.full_model(ac)), eom.a0, (20, 40), (29.2, 31.5),
+def branch(appendix):
+    """The paper's aircraft (R1, shared: conftest.appendix) and its branch continued by AUTO."""
+    m = appendix("R1")
+    res = continuation.hopf_continuation(eom.Y, eom.as_floats(m.full), eom.a0, (20, 40), (29.2, 31.5),
                                          names=[str(s) for s in eom.Y])
-    return ac, res
+    return m, res
 
 
 def test_hopf_point_is_the_eigenvalue_onset(branch):
-    ac, res = branch
-    onset = Linearisation(eom.derive_cubic(ac)).onset(20, 40)
+    m, res = branch
+    onset = m.linear.onset(20, 40)
     assert len(res.hopf) == 1
     assert abs(res.hopf[0].alpha0_deg - onset) < 0.01
     assert res.alpha0_deg.max() >= 31.4
@@ -30,8 +27,9 @@ def test_hopf_point_is_the_eigenvalue_onset(branch):
 
 @pytest.mark.parametrize("alpha0_deg", [30.0, 31.0])
 def test_continued_amplitude_equals_long_simulation(branch, alpha0_deg):
-    ac, res = branch
-    models = cases.Models(ac, eom.derive_cubic(ac))
+    m, res = branch
+    ac = m.ac
+    models = cases.Models(ac, m.cubic)
     y0, _ = cases.initial_states(ac, alpha0_deg, {"beta": 0.058, "phi": 0.1, "theta": 0.03})
     sim = simulate.simulate(models.full, y0, 400.0, params=[math.radians(alpha0_deg)], dt=0.01)
     assert sim.ok

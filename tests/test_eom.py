@@ -1,23 +1,21 @@
 """Eq. 8 against the full nonlinear model, parity, kinematics and the truncation engine."""
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 import sympy as sp
 
 from wingrock import aircraft, eom, series
-from wingrock.linear import Linearisation
 
-DATA = Path(__file__).resolve().parents[1] / "data" / "generic_fighter.txt"
 ANGLES = (29.1, 31.0)
 
 
 @pytest.fixture(scope="module", params=["R1", "R2"])
-def models(request):
-    ac = aircraft.parse(DATA, request.param)
-    return ac, eom.derive_cubic(ac), eom.full_model(ac)
+def models(request, appendix):
+    """(aircraft, Eq. 8, the full model, the Linearisation of Eq. 8) of the reading (shared: conftest.appendix)."""
+    m = appendix(request.param)
+    return m.ac, m.cubic, m.full, m.linear
 
 
 def _numeric(exprs, states, alpha0_deg):
@@ -32,8 +30,8 @@ def _x_of_y(ac, alpha0_deg):
 
 @pytest.mark.parametrize("alpha0_deg", ANGLES)
 def test_jacobian_equals_finite_difference_of_full_model(models, alpha0_deg):
-    ac, cubic, full = models
-    J_cubic = Linearisation(cubic).matrix(alpha0_deg)
+    ac, cubic, full, linear = models
+    J_cubic = linear.matrix(alpha0_deg)
     f = _numeric(list(full), eom.Y, alpha0_deg)
     to_x = _x_of_y(ac, alpha0_deg)
     h = 1e-6
@@ -45,7 +43,7 @@ def test_jacobian_equals_finite_difference_of_full_model(models, alpha0_deg):
 
 
 def test_cubic_error_scales_as_fourth_power(models):
-    ac, cubic, _ = models
+    ac, cubic, *_ = models
     x = np.array([0.04, 0.08, 0.02, 0.2, 0.4, 0.1])
     for alpha0_deg in ANGLES:
         fc = _numeric(cubic.rhs(), eom.X, alpha0_deg)
@@ -57,7 +55,7 @@ def test_cubic_error_scales_as_fourth_power(models):
 
 def test_paper_small_angle_kinematics_is_third_order_inconsistent(models):
     """With Eq. 2 literally the linear part is unchanged but the cubic error is O(|x|^3)."""
-    ac, cubic, _ = models
+    ac, cubic, *_ = models
     paper = eom.derive_cubic(ac, "eq2")
     assert all(sp.simplify(paper.linear()[n] - cubic.linear()[n]) == 0 for n in cubic.linear())
     fc = _numeric(paper.rhs(), eom.X, 31.0)
@@ -76,7 +74,7 @@ def test_eq2_is_the_second_order_form_of_the_exact_kinematics():
 
 
 def test_parity_of_every_equation(models):
-    _, cubic, _ = models
+    _, cubic, *_ = models
     rhs = dict(zip(eom.EQUATIONS, cubic.rhs()))
     assert eom.parity(rhs["beta"]) == {1}
     assert eom.parity(rhs["phi"]) == {1}
@@ -84,7 +82,7 @@ def test_parity_of_every_equation(models):
 
 
 def test_every_term_has_a_paper_name(models):
-    _, cubic, _ = models
+    _, cubic, *_ = models
     linear = {(e, m) for e, m, _ in eom.LINEAR_NAMES.values()}
     for e, terms in cubic.terms.items():
         for m in terms:
@@ -94,7 +92,7 @@ def test_every_term_has_a_paper_name(models):
 
 def test_lagrange_equals_euler_symbolically_at_linear_order(models):
     """Linear pitch equation: theta'' = (M_alpha theta + (M_q + M_alphadot) theta') / Iyy, exactly."""
-    ac, cubic, _ = models
+    ac, cubic, *_ = models
     k = eom.Constants.of(ac)
     syms = {s: sp.Symbol(s) for s in aircraft.SYMBOLS}
     cm = ac.moment_expr("C_m", syms)
@@ -106,7 +104,7 @@ def test_lagrange_equals_euler_symbolically_at_linear_order(models):
 
 
 def test_serialisation_round_trip(models):
-    ac, cubic, _ = models
+    ac, cubic, *_ = models
     again = eom.from_dict(eom.to_dict(cubic, ac.reading))
     for e in eom.EQUATIONS:
         assert again.terms[e].keys() == cubic.terms[e].keys()

@@ -70,6 +70,8 @@ def csv_mismatch(baseline, actual):
 
 @pytest.mark.parametrize("name", FIGURES)
 def test_figure_matches_baseline(name, pipeline):
+    """The first of these waits for the session's default build (conftest.py), started in the background at
+    the beginning of the session: the figures compared are the pipeline's own."""
     out = {ext: pipeline / figure_outputs(name, DEFAULT)[ext] for ext in ("png", "pdf", "csv")}
     baseline = {ext: BASELINE_DIR / f"{name}.{ext}" for ext in ("png", "csv")}
     if UPDATE_BASELINES:
@@ -147,11 +149,14 @@ def test_save_figure_is_byte_reproducible(output_dir):
     assert b"Software" not in png_a.read_bytes()
 
 
-def test_two_clean_builds_are_byte_identical(pipeline, fresh_dir):
+def test_two_clean_builds_are_byte_identical(pipeline, second_pipeline):
     """A second build from scratch gives byte-identical figures (PNG, PDF), data (CSV, JSON), executed
-    notebooks and report; the executed notebooks carry no run times."""
-    again = fresh_dir("pipeline_again")
-    run_snakemake(again, BUILD_TARGETS)
+    notebooks and report; the executed notebooks carry no run times.
+
+    Slow (a whole second build, some 85 s on a quiet 2-core machine): reproducibility is a property of two
+    clean builds, so it needs two. The session's default build is the first; the second is made in a folder
+    of its own (tests/_output/pipeline_again/), started in the background with the first (conftest.py)."""
+    again = second_pipeline
     built = sorted(p.relative_to(again) for p in (again / DEFAULT).rglob("*")
                    if p.is_file() and p.suffix in (".png", ".pdf", ".csv", ".json", ".ipynb", ".md")
                    and "benchmarks" not in p.parts and "logs" not in p.parts)
@@ -163,6 +168,7 @@ def test_two_clean_builds_are_byte_identical(pipeline, fresh_dir):
         assert stamp not in executed
 
 
-def test_second_build_does_nothing(pipeline):
-    out = run_snakemake(pipeline, BUILD_TARGETS)
+def test_second_build_does_nothing(pipeline_idle):
+    """Run after every other build in the default build's folder (a test aircraft is built there too)."""
+    out = run_snakemake(pipeline_idle, BUILD_TARGETS)
     assert "Nothing to be done" in out.stdout + out.stderr

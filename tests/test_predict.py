@@ -1,20 +1,16 @@
 """MTS predictions for the appendix aircraft against independent numerical methods."""
 
 import math
-from pathlib import Path
-
 import pytest
 import sympy as sp
 
-from wingrock import aircraft, eom, mts, predict
-
-DATA = Path(__file__).resolve().parents[1] / "data" / "generic_fighter.txt"
+from wingrock import eom, mts
 
 
 @pytest.fixture(scope="module", params=["R1", "R2"])
-def predictor(request):
-    ac = aircraft.parse(DATA, request.param)
-    return predict.Predictor(ac, eom.derive_cubic(ac))
+def predictor(request, appendix):
+    """predict.Predictor(ac, eom.derive_cubic(ac)) of the reading (shared: conftest.appendix)."""
+    return appendix(request.param).predictor
 
 
 def test_mu_is_twice_the_dutch_roll_real_part(predictor):

@@ -2,43 +2,31 @@
 
 Each is the paper's aircraft with one term changed (see the file headers): supercritical with its onset moved
 to 32.6 deg, subcritical (p1 > 0), and stable throughout (no onset). They run with a small configuration
-(one reading, 100 s simulations, a coarse alpha0 grid, no sweep, the orders of the theory at 8 branch points),
-side by side: one in the working directory of the session's default build, which must come out of it
-untouched, the others in their own. Each build costs about 35 s of CPU (seven notebook kernels, the AUTO run,
-the equations of motion): the price of checking a regime end to end.
+(conftest.SMALL: one reading, 100 s simulations, a coarse alpha0 grid, no sweep, the orders of the theory at 8
+branch points): one in the working directory of the session's default build, after it, which must come out of
+it untouched, the others in their own, started in the background at the beginning of the session
+(conftest.py, fixture `regime_builds`). Each build costs about 35 s of CPU (seven notebook kernels, the AUTO
+run, the equations of motion): the price of checking a regime end to end, and the first test here waits for
+them.
 """
 
 import json
 import math
 import re
-from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
-from conftest import DEFAULT, FIGURES, REPO_ROOT, run_snakemake, snapshot
+from conftest import DEFAULT, FIGURES, REPO_ROOT
+from conftest import REGIME_AIRCRAFT as AIRCRAFT
 
 from wingrock import aircraft, angles, eom, linear, predict, regime
 
-#: The small configuration of the test builds (merged over config/config.yaml).
-SMALL = {"readings": ["R1"], "reading": "R1", "alpha0_grid": {"points": 41},
-         "simulation": {"t_end_s": 100.0, "window_s": 20.0},
-         "continuation": {"sweep_deg": []}, "theory": {"branch_points": 8}}
-#: test aircraft -> its regime (each file's header says which term was changed to get it).
-AIRCRAFT = {"supercritical_fighter": "supercritical", "subcritical_fighter": "subcritical",
-            "stable_fighter": "no_onset"}
-
 
 @pytest.fixture(scope="module")
-def builds(pipeline, fresh_dir):
-    """Build every test aircraft after the default one, side by side; {name: its results folder}. The first
-    runs in the default build's working directory, whose results must come out untouched."""
-    before = snapshot(pipeline / DEFAULT)
-    workdirs = {name: pipeline if i == 0 else fresh_dir(f"aircraft_{name}") for i, name in enumerate(AIRCRAFT)}
-    with ThreadPoolExecutor(max_workers=len(AIRCRAFT)) as pool:
-        list(pool.map(lambda name: run_snakemake(workdirs[name], [], config_overrides={
-            **SMALL, "aircraft": f"tests/data/{name}.txt"}), AIRCRAFT))
-    assert snapshot(pipeline / DEFAULT) == before, "a test aircraft's build changed the default aircraft's results"
-    return {name: workdirs[name] / "results" / name for name in AIRCRAFT}
+def builds(regime_builds):
+    """{test aircraft: its results folder} (conftest.regime_builds, which also checks that the default
+    aircraft's results came out of the first build untouched)."""
+    return regime_builds
 
 
 def _summary(builds, name):

@@ -3,18 +3,17 @@
 import numpy as np
 import pytest
 
-from wingrock import aircraft, eom, error_budget, predict, theory
+from wingrock import aircraft, error_budget, theory
 
 DATA = "data/generic_fighter.txt"
 
 
 @pytest.fixture(scope="module", params=["R1", "R2"])
-def reading(request):
-    ac = aircraft.parse(DATA, request.param)
-    cubic = eom.derive_cubic(ac)
-    P = predict.Predictor(ac, cubic)
-    hopf = P.linear.onset(ac.validity["alpha0_min"], ac.validity["alpha0_max"])
-    return ac, cubic, P, hopf
+def reading(request, appendix):
+    """(aircraft, Eq. 8, its Predictor, the eigenvalue onset in the validity range) of the reading
+    (shared: conftest.appendix)."""
+    m = appendix(request.param)
+    return m.ac, m.cubic, m.predictor, m.hopf
 
 
 def test_exact_third_order_is_the_first_lyapunov_coefficient_and_mu_the_eigenvalue(reading):
@@ -54,14 +53,17 @@ def test_series_converges_to_the_continued_branch_at_31_deg():
 def test_summary_keys_and_graceful_without_hopf_point(reading):
     ac, cubic, P, hopf = reading
     a = np.array([hopf + 0.01, hopf + 0.3, hopf + 0.8])
-    ref = theory.AircraftNormalForm(ac, 5).beta_amplitude(a)   # the fifth order is then exact
+    fifth = theory.AircraftNormalForm(ac, 5)
+    ref = fifth.beta_amplitude(a)   # the fifth order is then exact
     out = theory.theory_summary(ac, cubic, a, ref, hopf)
     assert set(out) == {"p1_hopf", "error_budget", "paper", "third_order", "fifth_order"}
     assert set(out["p1_hopf"]) == {"paper_mts", "exact", "lyapunov"}
     assert set(out["error_budget"]) == set(error_budget.PIECES)
     assert out["fifth_order"]["within_1pct_deg"] == [a[0], a[-1]]
-    none = theory.theory_summary(ac, cubic, a, ref, None)
+    # without a Hopf point: only the p1 and error-budget entries depend on it (the order ranges were checked
+    # above), so the amplitudes at the branch points are not computed again
+    none = theory.theory_summary(ac, cubic, a, ref, None, amplitudes={}, predictor=P)
     assert none["p1_hopf"] == {"paper_mts": None, "exact": None, "lyapunov": None} and none["error_budget"] is None
-    below = theory.AircraftNormalForm(ac, 5).steady(hopf - 2.0)
+    below = fifth.steady(hopf - 2.0)
     assert below == {"limit_cycle": False, "beta_amp": None, "phi_amp": None, "theta_mean": None,
                      "lateral_freq": None}
