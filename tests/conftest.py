@@ -110,11 +110,14 @@ class Build:
 
     ``name`` is its folder tests/_output/<name>/, emptied first, unless ``after`` (another Build) names the
     build whose folder it shares: it then starts when that one has finished successfully, and first takes
-    a snapshot of that build's results (``before``) for the test to compare with afterwards.
+    a snapshot of that build's results (``before``) for the test to compare with afterwards. ``nice``
+    lowers the priority of Snakemake and its jobs (os.setpriority, inherited by every job it starts), so
+    that builds nothing waits for early yield the cores to the default build and the unit tests.
     """
 
-    def __init__(self, name, targets, config_overrides=None, after=None):
+    def __init__(self, name, targets, config_overrides=None, after=None, nice=0):
         self.name, self.targets, self.config_overrides, self.after = name, targets, config_overrides, after
+        self.nice = nice
         self.workdir = after.workdir if after else OUTPUT_DIR / name
         self.before = None
         self._thread, self._popen, self._proc, self._cmd, self._error = None, None, None, None, None
@@ -150,6 +153,8 @@ class Build:
                 # a session of its own, so that stop() reaches Snakemake's jobs as well
                 self._popen = subprocess.Popen(self._cmd, cwd=self.workdir, stdout=subprocess.PIPE,
                                                stderr=subprocess.PIPE, text=True, start_new_session=True)
+                if self.nice:  # before Snakemake has parsed the workflow, let alone started a job
+                    os.setpriority(os.PRIO_PROCESS, self._popen.pid, self.nice)
             out, err = self._popen.communicate()
             self._proc = subprocess.CompletedProcess(self._cmd, self._popen.returncode, out, err)
         except Exception as err:  # reported to the test that waits for the build
@@ -174,10 +179,13 @@ class Build:
         return self.workdir
 
 
+#: Priority of the builds that run beside the critical path (default build, then the first test aircraft in
+#: its folder, then the bad inputs there), which the unit tests run beside as well.
+BACKGROUND_NICE = 5
 PIPELINE = Build("pipeline", BUILD_TARGETS)
-SECOND_PIPELINE = Build("pipeline_again", BUILD_TARGETS)
+SECOND_PIPELINE = Build("pipeline_again", BUILD_TARGETS, nice=BACKGROUND_NICE)
 REGIME_BUILDS = {name: Build(f"aircraft_{name}", [], {**SMALL, "aircraft": f"tests/data/{name}.txt"},
-                             after=PIPELINE if i == 0 else None)
+                             after=PIPELINE if i == 0 else None, nice=0 if i == 0 else BACKGROUND_NICE)
                  for i, name in enumerate(REGIME_AIRCRAFT)}
 #: fixture -> the builds it waits for, in the order they are started.
 BUILDS_OF = {"pipeline": [PIPELINE], "second_pipeline": [SECOND_PIPELINE],

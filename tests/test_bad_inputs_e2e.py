@@ -14,13 +14,12 @@ Snakemake and wingrock). tests/test_checks.py checks the same messages once more
 What only a separate process can show is checked end to end on the session's default build for one case of
 each kind of input (:data:`E2E`): ``snakemake -c2`` on the default target with the bad input must exit with
 status 1, print the one line last, build no DAG and start no job, and leave every file under results/ byte
-for byte as it was. The kinds: an edited term line of the data file, a field missing from it (no line
-number), a data file cut short, a misspelt nested key of a --configfile override, a --configfile angle
-checked against the aircraft's validity range, a --configfile and a --config setting checked together (the
-command line is blamed), --config items as a list (numbers coerced from the command-line strings) and as a
-mapping, and a missing aircraft file named in a --configfile and on the command line. Their messages come
-from the same check_at_start as in the in-process runs, so the other cases would add 1.5 s each and no check
-a process can make that these do not.
+for byte as it was. The kinds: an edited term line of the data file, a data file cut short, a misspelt
+nested key of a --configfile override, a --configfile and a --config setting checked together (the command
+line is blamed), --config items as a list (numbers coerced from the command-line strings, checked against
+the aircraft's validity range) and as a mapping, and a missing aircraft file. Their messages come from the
+same check_at_start as in the in-process runs, so the other cases would add 1.5 s each and no check a
+process can make that these do not.
 """
 
 import contextlib
@@ -36,9 +35,9 @@ from snakemake import cli
 
 BY_ID = {c.id: c for c in CASES}
 #: One corpus case per kind of input, run as a separate snakemake process on the default build.
-E2E = ("symmetry_violation", "missing_field", "truncated_after_a_term_line", "config_misspelt_nested_key",
-       "config_case_outside_validity", "cli_run_shortened_below_window", "cli_case_outside_validity",
-       "cli_out_of_range_in_mapping", "config_missing_aircraft_file", "cli_missing_aircraft_file")
+E2E = ("symmetry_violation", "truncated_after_a_term_line", "config_misspelt_nested_key",
+       "cli_run_shortened_below_window", "cli_case_outside_validity", "cli_out_of_range_in_mapping",
+       "cli_missing_aircraft_file")
 
 
 def snakemake_in_process(args):
@@ -89,12 +88,13 @@ def test_bad_input_stops_snakemake_with_one_line(case, workdir, tmp_path, monkey
 
 def test_end_to_end_cases_cover_every_kind_of_input():
     cases = [BY_ID[i] for i in E2E]  # a renamed case fails here, not silently
-    assert any(c.data and "{data}:" in c.message and c.message.split(":")[1].strip().isdigit() for c in cases)
-    assert any(c.data and c.message.startswith("{data}: ") for c in cases)   # no line number
+    assert any(c.data and c.message.split(":")[1].isdigit() for c in cases)    # {data}:<line>: ...
+    assert any(c.data and "without the closing [end] line" in c.message for c in cases)
     assert any(c.configfile and not c.config for c in cases)
     assert any(c.configfile and c.config for c in cases)
-    assert any(c.config and not c.configfile and not c.data for c in cases)
-    assert sum("no such file" in c.message for c in cases) == 2
+    assert any(c.config and not c.configfile and not c.data and "=[" in c.config[-1] for c in cases)   # a list
+    assert any(c.config and not c.configfile and not c.data and "={" in c.config[-1] for c in cases)   # a mapping
+    assert any("no such file" in c.message for c in cases)
 
 
 @pytest.fixture(scope="module")

@@ -18,6 +18,8 @@ def branch(appendix):
 
 
 def test_hopf_point_is_the_eigenvalue_onset(branch):
+    """Its setup (about 10 s) derives Eq. 8 of R1 (shared with the other modules, conftest.appendix) and
+    continues the full model's branch with AUTO: the branch that the module checks."""
     m, res = branch
     onset = m.linear.onset(20, 40)
     assert len(res.hopf) == 1

@@ -173,6 +173,8 @@ def six():
 
 
 def test_six_state_hopf_and_closed_forms(six):
+    """Its setup (the `six` fixture, about 10 s) is an AUTO continuation of six coupled states in steps of
+    orbit_dsmax = 0.01 from the Hopf point to 36 deg: the size of the aircraft's problem, with closed forms."""
     r, T, _, mu, omega = six
     assert len(r.hopf) == 1
     assert r.hopf[0].alpha0 == pytest.approx(C0, abs=1e-6)

@@ -70,8 +70,9 @@ def csv_mismatch(baseline, actual):
 
 @pytest.mark.parametrize("name", FIGURES)
 def test_figure_matches_baseline(name, pipeline):
-    """The first of these waits for the session's default build (conftest.py), started in the background at
-    the beginning of the session: the figures compared are the pipeline's own."""
+    """The first of these waits for what is left of the session's default build (conftest.py, started in the
+    background at the beginning of the session; about 80 s on a quiet 2-core machine): the figures compared
+    are the pipeline's own."""
     out = {ext: pipeline / figure_outputs(name, DEFAULT)[ext] for ext in ("png", "pdf", "csv")}
     baseline = {ext: BASELINE_DIR / f"{name}.{ext}" for ext in ("png", "csv")}
     if UPDATE_BASELINES:
@@ -153,9 +154,10 @@ def test_two_clean_builds_are_byte_identical(pipeline, second_pipeline):
     """A second build from scratch gives byte-identical figures (PNG, PDF), data (CSV, JSON), executed
     notebooks and report; the executed notebooks carry no run times.
 
-    Slow (a whole second build, some 85 s on a quiet 2-core machine): reproducibility is a property of two
+    Costs a whole second build (about 85 s of a quiet 2-core machine): reproducibility is a property of two
     clean builds, so it needs two. The session's default build is the first; the second is made in a folder
-    of its own (tests/_output/pipeline_again/), started in the background with the first (conftest.py)."""
+    of its own (tests/_output/pipeline_again/), started in the background with the first (conftest.py), so
+    the test itself waits only for what is left of it."""
     again = second_pipeline
     built = sorted(p.relative_to(again) for p in (again / DEFAULT).rglob("*")
                    if p.is_file() and p.suffix in (".png", ".pdf", ".csv", ".json", ".ipynb", ".md")

@@ -35,6 +35,8 @@ def _summary(builds, name):
 
 @pytest.mark.parametrize("name", AIRCRAFT)
 def test_regime_and_statement(builds, name):
+    """The first of the module's tests waits for the three builds (see the module docstring): the regime and
+    its statement are what the whole pipeline concludes."""
     s = _summary(builds, name)
     assert s["regime"] == AIRCRAFT[name]
     words = {"supercritical": "stable wing-rock limit cycle is born", "subcritical": "no stable wing rock",

@@ -135,6 +135,8 @@ def _children(cache_dir, n):
 
 
 def test_racing_jobs_then_a_fresh_process_share_one_cache_entry(tmp_path):
+    """Slow (about 10 s, three fresh interpreters that import numba and compile or load the field and the
+    integrator): a cache shared between processes can only be shown with separate processes."""
     # two jobs compiling the same field at once both succeed and leave one module; a later fresh
     # interpreter loads numba's cached machine code: no recompile of the rhs (nor of the
     # integrator, compiled and cached once for every rhs); all three give bit for bit the
