@@ -4,21 +4,18 @@ import json
 import math
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 import sympy as sp
 
-from wingrock import aircraft, cases, eom, mts, predict
+from wingrock import cases, eom, mts
 from wingrock.parameters import NAMESPACE, Parameters
-
-DATA = Path(__file__).resolve().parents[1] / "data" / "generic_fighter.txt"
 
 
 @pytest.fixture(scope="module", params=["R1", "R2"])
-def predictor(request):
-    ac = aircraft.parse(DATA, request.param)
-    return predict.Predictor(ac, eom.derive_cubic(ac))
+def predictor(request, appendix):
+    """predict.Predictor(ac, eom.derive_cubic(ac)) of the reading (shared: conftest.appendix)."""
+    return appendix(request.param).predictor
 
 
 def test_mu_is_twice_the_dutch_roll_real_part(predictor):
