@@ -14,7 +14,13 @@ are moved behind the others (:func:`pytest_collection_modifyitems`) and wait for
 * ``pipeline_idle``: the default build's folder once every build in it has finished (for tests that run
   Snakemake there themselves).
 
-A selection without these fixtures (``pytest tests/test_mts.py``) starts no build.
+A selection without these fixtures (``pytest tests/test_mts.py``) starts no build. The builds that nothing
+waits for early (the second clean build, the test aircraft in their own folders) run at lower priority
+(:data:`BACKGROUND_NICE`), so that the default build, the test aircraft after it and the unit tests get the
+cores first. The DOP853 port is compiled into numba's cache while the test modules are imported, before any
+build starts, so the builds side by side do not each compile it cold. (pytest-xdist would duplicate the
+session's builds per worker unless they were coordinated through files; on the 2-core machine ``-n 2`` made
+the unit tests alone slower, 117 s against 94 s, and 20 % more CPU, so the suite runs in one process.)
 
 The paper's aircraft (`appendix`): the parsed data file, Eq. 8, the full model, the MTS predictor and the Hopf
 point of each reading, derived once per session for the modules that check them (derive_cubic alone takes
@@ -231,17 +237,6 @@ def output_dir():
     """tests/_output/ (git-ignored): pipeline builds, regenerated figures, diff images."""
     OUTPUT_DIR.mkdir(parents=True, exist_ok=True)
     return OUTPUT_DIR
-
-
-@pytest.fixture(scope="session")
-def fresh_dir(output_dir):
-    """A factory of empty folders tests/_output/<name>/ (removed first if present)."""
-    def make(name):
-        path = output_dir / name
-        shutil.rmtree(path, ignore_errors=True)
-        path.mkdir(parents=True)
-        return path
-    return make
 
 
 @pytest.fixture(scope="session")
