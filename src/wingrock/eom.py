@@ -189,7 +189,7 @@ class CubicModel:
     def jacobian(self) -> sp.Matrix:
         """Jacobian of :meth:`first_order` at the trim x = 0, exact in alpha0: rows (beta', phi', theta')
         select the rates, the others hold the coefficients of the linear monomials. The same expressions as
-        ``first_order().jacobian(X)`` at x = 0, read off the terms instead of differentiated (~1 s)."""
+        ``first_order().jacobian(X)`` at x = 0, read off the terms (differentiating took ~1 s)."""
         n = len(EQUATIONS)
         return sp.Matrix(2 * n, 2 * n,
                          lambda i, j: int(j == i + n) if i < n else self.coefficient(EQUATIONS[i - n], X[j]))
@@ -223,7 +223,7 @@ def derive_cubic(ac: Aircraft, kinematics: str = "exact") -> CubicModel:
         for j, acc in enumerate(accels):
             A[i][j] = series.taylor(sp.diff(e, acc), X, order, memo)[:order]
         b.append(series.taylor(-e.xreplace({acc: 0 for acc in accels}), X, order, memo))
-    A0inv = sp.Matrix(3, 3, lambda i, j: A[i][j][0]).inv().applyfunc(sp.expand)
+    A0inv = sp.Matrix(3, 3, lambda i, j: A[i][j][0]).inv().applyfunc(sp.expand)  # expanded, as the series
     sol = [[sp.S.Zero] * 3]  # sol[k][j]: degree-k part of x''_j, expanded
     for deg in range(1, order + 1):
         rhs = [sp.Add(b[i][deg], *[-series.expand_product(A[i][j][deg - m], sol[m][j])

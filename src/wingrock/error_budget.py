@@ -79,7 +79,7 @@ def ingredients(cubic: eom.CubicModel, alpha0_deg: float) -> Ingredients:
 
 def derivative_tensors(cubic: eom.CubicModel, alpha0: float):
     """A, B, C of :func:`wingrock.bifurcation.derivative_tensors` for ``cubic.first_order()`` at the trim and
-    alpha0 (rad), read off the monomials instead of differentiated (~1 s): the entry (i, j, k, ...) of a
+    alpha0 (rad), read off the monomials (differentiating took ~1 s): the entry (i, j, k, ...) of a
     monomial's equation i is its coefficient evaluated by sympy at alpha0 times the exponent of x_j, then of
     x_k, ... as each derivative lowers it, multiplied in that order, so the numbers are those of sympy's
     derivatives bit for bit (the tests compare them)."""

@@ -6,7 +6,8 @@ bookkeeping parameter and expressions are expanded recursively as truncated powe
 parameter: a list ``[c0, c1, ..., cN]`` whose entry ``ck`` is the homogeneous part of degree ``k``
 in the states. Sums, products, integer and rational powers and any differentiable function of one
 argument (sin, cos, tan, ...) are supported; the constant part of an argument (e.g. alpha0) is kept
-exactly, so coefficients stay exact expressions in it.
+exactly, so coefficients stay exact expressions in it. Every entry is expanded (``sp.expand``) where it
+enters, and sums and products of expanded entries are built expanded, so no entry is expanded twice.
 """
 
 from __future__ import annotations
