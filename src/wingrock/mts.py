@@ -190,13 +190,15 @@ def _phase_mean(expr, amps, pairs, max_degree):
     total degree ``max_degree`` in the amplitudes ``amps``."""
     gens = (*amps, *[v for pair in pairs for v in pair])
     n = len(amps)
+
+    def averaged(term):  # within the degree, every sin and cos to an even power (the others average to zero)
+        powers = term.as_powers_dict()
+        return sum(powers[a] for a in amps) <= max_degree and not any(powers[v] % 2 for v in gens[n:])
+
     out = []
-    for mon, coeff in _terms(expr, gens).items():
-        if sum(mon[:n]) > max_degree:
-            continue
+    for mon, coeff in _terms(sp.Add(*filter(averaged, sp.Add.make_args(sp.expand(expr)))), gens).items():
         weight = sp.Mul(*[_moment(mon[n + 2 * i], mon[n + 2 * i + 1]) for i in range(len(pairs))])
-        if weight != 0:
-            out.append(coeff * weight * sp.Mul(*[a**e for a, e in zip(amps, mon[:n])]))
+        out.append(coeff * weight * sp.Mul(*[a**e for a, e in zip(amps, mon[:n])]))
     return sp.Add(*out)
 
 
