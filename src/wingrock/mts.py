@@ -51,7 +51,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from . import expressions
+from . import expressions, series
 
 #: Amplitudes of the lateral (A1), longitudinal (A2) and slow roll (A3) modes.
 A1, A2, A3 = sp.symbols("A1 A2 A3", positive=True)
@@ -220,10 +220,20 @@ def _pick(expr, gens, allowed: dict[tuple, str], what: str) -> dict[str, sp.Expr
     return {name: sp.expand(terms.get(mon, sp.S.Zero)) for mon, name in allowed.items()}
 
 
-def _evaluate(F, states, solution):
-    """F with the states replaced by the O(1) solution, term by term (F is a polynomial)."""
-    return sp.Add(*[coeff * sp.Mul(*[solution[s]**e for s, e in zip(states, mon) if e])
-                    for mon, coeff in _terms(F, states).items()])
+def _evaluate(F, states, solution, amps, max_degree=3):
+    """F with the states replaced by the O(1) solution, term by term (F is a polynomial), expanded and truncated
+    at total degree ``max_degree`` in ``amps``: each product of a term is dropped beyond that degree as soon as
+    it appears (the amplitudes have no negative powers in the solution)."""
+    parts = {s: sp.expand(v) for s, v in solution.items()}
+    out = []
+    for mon, coeff in _terms(F, states).items():
+        product = sp.expand(coeff)
+        for s, e in zip(states, mon):
+            for _ in range(e):
+                product = sp.Add(*[t for t in sp.Add.make_args(series.expand_product(product, parts[s]))
+                                   if sum(t.as_powers_dict()[a] for a in amps) <= max_degree])
+        out.append(product)
+    return sp.Add(*out)
 
 
 def _split(F_beta, F_phi, F_theta, states, omega1, Omega):
@@ -299,7 +309,7 @@ def multiple_time_scales(rhs, states, *, omega1=None, Omega=None) -> AmplitudeEq
     m = (sp.S.Zero,) * 3
     if has_theta:
         # Eq. 20: z'' + Omega^2 z = g(x0, ...) = A1^2 (G0 + Gc cos 2Psi1 + Gs sin 2Psi1).
-        g0 = _evaluate(g, states, sol)
+        g0 = _evaluate(g, states, sol, amps, 2)
         G0, Gc, Gs = (sp.expand(k * _phase_mean(g0 * h, amps, pairs, 2) / A1**2)
                       for k, h in ((1, 1), (2, cos2), (2, sin2)))
         m = tuple(finish(v) for v in (G0 / _W**2, Gc / (_W**2 - 4 * _w**2), Gs / (_W**2 - 4 * _w**2)))
@@ -308,14 +318,14 @@ def multiple_time_scales(rhs, states, *, omega1=None, Omega=None) -> AmplitudeEq
         amps, pairs = (A1, A2), ((_s1, _c1), (_s2, _c2))
 
     # O(eps) secular terms (Eqs. 21-26).
-    dA1, dB1 = (finish(v) for v in _secular(_evaluate(R1, states, sol), _s1, _c1, _w, A1, amps, pairs))
+    dA1, dB1 = (finish(v) for v in _secular(_evaluate(R1, states, sol, amps), _s1, _c1, _w, A1, amps, pairs))
     gens = (A1, A2)
     lat = _pick(dA1, gens, {(1, 0): "mu", (3, 0): "p1", (1, 2): "p2"}, "dA1")
     lat.update(_pick(dB1, gens, {(0, 0): "p3", (2, 0): "p4", (0, 2): "p5"}, "dB1"))
     lat["mu"] = 2 * lat["mu"]
     lon = dict.fromkeys(["nu", "q1", "q2", "q3", "q4", "q5", "dA2", "dB2"])
     if has_theta:
-        dA2, dB2 = (finish(v) for v in _secular(_evaluate(R3, states, sol), _s2, _c2, _W, A2, amps, pairs))
+        dA2, dB2 = (finish(v) for v in _secular(_evaluate(R3, states, sol, amps), _s2, _c2, _W, A2, amps, pairs))
         lon.update(_pick(dA2, gens, {(0, 1): "nu", (0, 3): "q1", (2, 1): "q2"}, "dA2"))
         lon.update(_pick(dB2, gens, {(2, 0): "q3", (0, 0): "q4", (0, 2): "q5"}, "dB2"))
         lon.update(nu=2 * lon["nu"], dA2=dA2, dB2=dB2)
@@ -331,12 +341,13 @@ def _slow_mode(R1, R2, g, states, w1sq, kappa1, Wsq):
     x, y, z, xd, yd, zd = states
     theta_qs = g.xreplace({x: 0, xd: 0, y: _C, yd: _Cd}) / Wsq if Wsq is not None else sp.S.Zero
     qs = {x: 0, xd: 0, y: _C, yd: _Cd, z: theta_qs, zd: sp.diff(theta_qs, _C) * _Cd}
-    F = kappa1 * _evaluate(R1, states, qs) / w1sq + _evaluate(R2, states, qs)
-    F = sp.Add(*[c * _C**i * _Cd**j for (i, j), c in _terms(F, (_C, _Cd)).items() if i + j <= 3])
+    slow = (_C, _Cd)  # to third degree in them
+    F = kappa1 * _evaluate(R1, states, qs, slow) / w1sq + _evaluate(R2, states, qs, slow)
+    F = sp.Add(*[c * _C**i * _Cd**j for (i, j), c in _terms(F, slow).items()])
     t = _terms(F, (_C, _Cd))
     omega2sq = -t.get((1, 0), sp.S.Zero)
     # C = A3 sin Psi3, C' = A3 omega2 cos Psi3 (Eq. 36); the rest of F is the perturbation.
-    pert = _evaluate(F + omega2sq * _C, (_C, _Cd), {_C: A3 * _s3, _Cd: A3 * _w2 * _c3})
+    pert = _evaluate(F + omega2sq * _C, slow, {_C: A3 * _s3, _Cd: A3 * _w2 * _c3}, (A3,))
     omega2 = sp.sqrt(omega2sq)
     dA3, dB3 = (sp.expand(v.xreplace({_w2: omega2}))
                 for v in _secular(pert, _s3, _c3, _w2, A3, (A3,), ((_s3, _c3),)))
