@@ -30,6 +30,8 @@ def _x_of_y(ac, alpha0_deg):
 
 @pytest.mark.parametrize("alpha0_deg", ANGLES)
 def test_jacobian_equals_finite_difference_of_full_model(models, alpha0_deg):
+    """The first test of each reading may pay for deriving its Eq. 8 (about 4 s, conftest.appendix), unless
+    another module has done so already."""
     ac, cubic, full, linear = models
     J_cubic = linear.matrix(alpha0_deg)
     f = _numeric(list(full), eom.Y, alpha0_deg)
@@ -54,7 +56,8 @@ def test_cubic_error_scales_as_fourth_power(models):
 
 
 def test_paper_small_angle_kinematics_is_third_order_inconsistent(models):
-    """With Eq. 2 literally the linear part is unchanged but the cubic error is O(|x|^3)."""
+    """With Eq. 2 literally the linear part is unchanged but the cubic error is O(|x|^3). (About 5 s: Eq. 8
+    derived once more, with the other kinematics.)"""
     ac, cubic, *_ = models
     paper = eom.derive_cubic(ac, "eq2")
     assert all(sp.simplify(paper.linear()[n] - cubic.linear()[n]) == 0 for n in cubic.linear())

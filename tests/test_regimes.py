@@ -200,7 +200,7 @@ def test_no_dutch_roll_where_omega1_squared_is_negative():
     """tests/data/no_dutch_roll_fighter.txt (weathercock-unstable, C_n beta < 0) has omega1^2 < 0 at low alpha0:
     there the theory has no parameters (None, not a math error), omega1 is nan in the coefficient tables, and
     the regime says where. (The pipeline builds it end to end as well; that build is left out of the suite, whose
-    three aircraft above already run every rule.)"""
+    three aircraft above already run every rule.) About 5 s: Eq. 8 and the predictor derived for this aircraft."""
     ac = aircraft.parse(REPO_ROOT / "tests" / "data" / "no_dutch_roll_fighter.txt")
     cubic = eom.derive_cubic(ac)
     P = predict.Predictor(ac, cubic)
