@@ -1,6 +1,8 @@
 """Tests of wingrock.bifurcation: centre manifold, reduced system, equilibria (and their samples in
 wingrock.pitchfork), Lyapunov coefficient."""
 
+import itertools
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -139,3 +141,18 @@ def test_l1_of_three_mode_system_matches_mts_p1_with_pitch_coupling():
     assert h.omega0 == pytest.approx(1.2, rel=1e-6)
     assert bf.p1_from_l1(h, 0) == pytest.approx(p1_mts, rel=1e-5)
     assert abs(p1_mts - p1_without_pitch) > 0.1 * abs(p1_mts)  # the pitch coupling matters here
+
+
+def test_derivative_tensors_equal_every_derivative_in_every_index_order():
+    """The tensors take each distinct derivative once and copy it to its permutations: each entry equals
+    sympy's derivative in that very order, for a field that is not a polynomial, at a point off the origin."""
+    z = sp.Symbol("z")
+    xs, point = [x, y, z], [0.3, -0.2, 0.1]
+    f = [sp.sin(x) * sp.cos(y) * z + x**2 * y, sp.exp(x * y) - sp.cos(z) * y**3, sp.sin(x + 2 * y) * sp.tan(z)]
+    A, B, C = bf.derivative_tensors(f, xs, point)
+    at = dict(zip(xs, point))
+    for i, j, k, l in itertools.product(range(3), repeat=4):
+        d2 = sp.diff(f[i], xs[j], xs[k])
+        assert B[i, j, k] == pytest.approx(float(d2.subs(at)), rel=1e-14, abs=1e-14)
+        assert C[i, j, k, l] == pytest.approx(float(sp.diff(d2, xs[l]).subs(at)), rel=1e-14, abs=1e-14)
+    assert A == pytest.approx(np.array([[float(sp.diff(fi, xj).subs(at)) for xj in xs] for fi in f]), rel=1e-14)

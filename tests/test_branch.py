@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from wingrock import cases, continuation, eom, signals, simulate
+from wingrock import continuation, eom, models, signals, simulate
 
 
 @pytest.fixture(scope="module")
@@ -31,9 +31,9 @@ def test_hopf_point_is_the_eigenvalue_onset(branch):
 def test_continued_amplitude_equals_long_simulation(branch, alpha0_deg):
     m, res = branch
     ac = m.ac
-    models = cases.Models.derive(ac, m.cubic)
-    y0, _ = cases.initial_states(models.gV, alpha0_deg, {"beta": 0.058, "phi": 0.1, "theta": 0.03})
-    sim = simulate.simulate(models.full, y0, 400.0, params=[math.radians(alpha0_deg)], dt=0.01)
+    fields = models.Models.derive(ac, m.cubic)
+    y0, _ = models.initial_states(fields.gV, alpha0_deg, {"beta": 0.058, "phi": 0.1, "theta": 0.03})
+    sim = simulate.simulate(fields.full, y0, 400.0, params=[math.radians(alpha0_deg)], dt=0.01)
     assert sim.ok
     for state in ("beta", "phi"):
         simulated = signals.steady_amplitude(sim.t, sim[state], 40.0)

@@ -8,7 +8,7 @@ import sys
 import pytest
 import sympy as sp
 
-from wingrock import cases, eom, mts
+from wingrock import eom, models, mts
 from wingrock.parameters import NAMESPACE, Parameters
 
 
@@ -79,22 +79,22 @@ def test_namespace_is_lambdifys():
 def test_a_simulation_job_gets_the_same_models_and_parameters_without_sympy(predictor, tmp_path):
     """generate_code's code.json (keys as written by the rule) read back in a fresh interpreter that imports only
     what simulate_case imports: no sympy, and the same derivatives and parameters bit for bit."""
-    models = cases.Models.derive(predictor.aircraft, predictor.cubic)
-    code = {"models": models.to_dict(), "parameters": predictor.sources}
+    fields = models.Models.derive(predictor.aircraft, predictor.cubic)
+    code = {"models": fields.to_dict(), "parameters": predictor.sources}
     assert code["models"].keys() == {"full", "cubic", "gV"}
     assert all(code["models"][n].keys() == {"key", "states", "params", "source"} for n in ("full", "cubic"))
     path = tmp_path / "code.json"
     path.write_text(json.dumps(code))
     y, x, p = [0.05, 0.1, 0.03, 0.2, -0.1, 0.05], [0.05, 0.1, 0.03, 0.01, 0.02, 0.03], [math.radians(31.0)]
     job = ("import json, sys\n"
-           "from wingrock import aircraft, cases, files, parameters, pipeline, simulate\n"
+           "from wingrock import aircraft, cases, files, models, parameters, pipeline, simulate\n"
            f"code = json.loads(open({str(path)!r}).read())\n"
-           "m = cases.Models.from_dict(code['models'])\n"
+           "m = models.Models.from_dict(code['models'])\n"
            f"print(json.dumps({{'full': m.full(0.0, {y}, {p}).tolist(), 'cubic': m.cubic(0.0, {x}, {p}).tolist(),\n"
            "                  'gV': m.gV, 'par': parameters.Parameters(code['parameters']).parameters(31.0),\n"
            "                  'sympy': 'sympy' in sys.modules}))\n")
     out = json.loads(subprocess.run([sys.executable, "-c", job], capture_output=True, text=True, check=True).stdout)
     assert not out["sympy"]
-    assert out["full"] == models.full(0.0, y, p).tolist() and out["cubic"] == models.cubic(0.0, x, p).tolist()
+    assert out["full"] == fields.full(0.0, y, p).tolist() and out["cubic"] == fields.cubic(0.0, x, p).tolist()
     assert out["gV"] == float(eom.Constants.of(predictor.aircraft).gV)
     assert out["par"] == predictor.parameters(31.0)

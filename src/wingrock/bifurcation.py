@@ -14,6 +14,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -120,16 +122,26 @@ def hopf_criticality(b) -> str:
 
 def derivative_tensors(f, xvars, x0=None):
     """Jacobian A, second (B_ijk) and third (C_ijkl) derivatives of the sympy vector field ``f``
-    at ``x0`` (default the origin), as numpy arrays."""
+    at ``x0`` (default the origin), as numpy arrays.
+
+    B and C are symmetric in their derivative indices: each distinct derivative is taken and evaluated once
+    (j <= k <= l, in the order of ``xvars``) and copied to its permutations.
+    """
     xvars = list(xvars)
-    x0 = dict(zip(xvars, [0] * len(xvars) if x0 is None else x0))
+    at = dict(zip(xvars, [0] * len(xvars) if x0 is None else x0))
     n = len(xvars)
+    value = lambda e: float(e.subs(at))  # noqa: E731
     jac = [[sp.diff(fi, xj) for xj in xvars] for fi in f]
-    hess = [[[sp.diff(jac[i][j], xk) for xk in xvars] for j in range(n)] for i in range(n)]
-    third = [[[[sp.diff(hess[i][j][k], xl) for xl in xvars] for k in range(n)] for j in range(n)]
-             for i in range(n)]
-    ev = lambda t: np.array(sp.Array(t).subs(x0), dtype=float)  # noqa: E731
-    return ev(jac), ev(hess), ev(third)
+    hess = {(i, j, k): sp.diff(jac[i][j], xvars[k]) for i in range(n) for j in range(n) for k in range(j, n)}
+    A = np.array([[value(e) for e in row] for row in jac], dtype=float)
+    B, C = np.empty((n, n, n)), np.empty((n, n, n, n))
+    for (i, j, k), e in hess.items():
+        B[i, j, k] = B[i, k, j] = value(e)
+        for l in range(k, n):
+            c = value(sp.diff(e, xvars[l]))
+            for jj, kk, ll in set(itertools.permutations((j, k, l))):
+                C[i, jj, kk, ll] = c
+    return A, B, C
 
 
 @dataclass(frozen=True)

@@ -14,23 +14,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import analytic, rhs, signals, simulate
-from .aircraft import Aircraft
+from . import analytic, signals, simulate
+from .models import Models, initial_states, output_grid
 
 #: Validity of the small-attitude models: a bank or pitch beyond 90 deg is outside them.
 VALIDITY = {"phi": math.pi / 2, "theta": math.pi / 2}
-#: Initial attitude (rad) for an aircraft whose data file states none: a small disturbance of every angle.
-DEFAULT_ATTITUDE = {"beta": 0.05, "phi": 0.1, "theta": 0.03}
-
-
-def initial_attitude(setting, stated: dict) -> dict:
-    """The initial attitude of config ``simulation.initial_attitude``: a mapping, or ``stated`` (the data
-    file's stated initial attitude, else :data:`DEFAULT_ATTITUDE`)."""
-    if setting != "stated":
-        return dict(setting)
-    if all(f"initial_{k}" in stated for k in DEFAULT_ATTITUDE):
-        return {k: stated[f"initial_{k}"] for k in DEFAULT_ATTITUDE}
-    return dict(DEFAULT_ATTITUDE)
 
 
 @dataclass(frozen=True)
@@ -46,52 +34,6 @@ class Settings:
     @classmethod
     def from_config(cls, cfg: dict) -> "Settings":
         return cls(cfg["t_end_s"], cfg["rtol"], cfg["atol"], cfg["dt_s"], cfg["window_s"])
-
-
-def initial_states(gV: float, alpha0_deg: float, attitude: dict) -> tuple[list[float], list[float]]:
-    """(y0 of the full model, x0 of the cubic model) for the attitude and zero body rates; ``gV`` is g/V."""
-    b, f, th = attitude["beta"], attitude["phi"], attitude["theta"]
-    betadot = gV * f * math.cos(math.radians(alpha0_deg))
-    return [b, f, th, 0.0, 0.0, 0.0], [b, f, th, betadot, 0.0, 0.0]
-
-
-@dataclass(frozen=True)
-class Models:
-    """Compiled right-hand sides of both models, with alpha0 (rad) as a run-time parameter, and g/V.
-
-    :meth:`derive` generates them from the symbolic models (sympy); :meth:`to_dict` and :meth:`from_dict`
-    carry them to the simulation jobs, which then load them from the compile cache without sympy.
-    """
-
-    full: rhs.RHS
-    cubic: rhs.RHS
-    gV: float
-
-    @classmethod
-    def derive(cls, ac: Aircraft, cubic, cache_dir=None) -> "Models":
-        """Both fields of ``ac`` and its :class:`wingrock.eom.CubicModel` ``cubic`` through
-        :func:`wingrock.rhs.compile_rhs`; ``cache_dir`` defaults to :func:`wingrock.rhs.default_cache_dir`."""
-        from . import eom
-
-        cache_dir = cache_dir or rhs.default_cache_dir()
-        return cls(rhs.compile_rhs(eom.Y, eom.as_floats(eom.full_model(ac)), (eom.a0,), cache_dir=cache_dir),
-                   rhs.compile_rhs(eom.X, eom.as_floats(cubic.first_order()), (eom.a0,), cache_dir=cache_dir),
-                   float(eom.Constants.of(ac).gV))
-
-    def to_dict(self) -> dict:
-        """JSON-ready: each field's cache key, states, parameters and source; g/V as its exact repr (the
-        JSON writer rounds numbers to 12 digits)."""
-        fields = {name: {"key": f.key, "states": list(f.states), "params": list(f.params), "source": f.source}
-                  for name, f in (("full", self.full), ("cubic", self.cubic))}
-        return {**fields, "gV": repr(self.gV)}
-
-    @classmethod
-    def from_dict(cls, data: dict, cache_dir=None) -> "Models":
-        """Inverse of :meth:`to_dict` (:func:`wingrock.rhs.load_rhs`, no sympy)."""
-        cache_dir = cache_dir or rhs.default_cache_dir()
-        full, cubic = (rhs.load_rhs(data[n]["key"], data[n]["source"], data[n]["states"], data[n]["params"], cache_dir)
-                       for n in ("full", "cubic"))
-        return cls(full, cubic, float(data["gV"]))
 
 
 #: Envelope words of the summary for the kinds of :func:`wingrock.signals.amplitude_trend`.
@@ -139,7 +81,7 @@ def simulate_models(models: Models, alpha0_deg: float, attitude: dict, s: Settin
 def analytic_response(par: dict, models: Models, alpha0_deg: float, attitude: dict, s: Settings):
     """Eqs. 15-19, 32, 36, 49-60 from the cubic model's initial state, and its measurements."""
     _, x0 = initial_states(models.gV, alpha0_deg, attitude)
-    t = simulate.output_grid(s.t_end, s.dt)  # the simulations' grid, so histories line up
+    t = output_grid(s.t_end, s.dt)  # the simulations' grid, so histories line up
     resp = analytic.response(par, x0, t)
     bad = ~(np.isfinite(resp.beta) & np.isfinite(resp.phi) & np.isfinite(resp.theta))
     if bad.any():  # the amplitude equation blows up in finite time (p1 > 0, mu > 0)

@@ -46,9 +46,12 @@ def sources(cubic: eom.CubicModel, amp: mts.AmplitudeEquations) -> dict:
 class Predictor(Parameters):
     """MTS predictions of Eqs. 20-60 evaluated with an aircraft's Eq. 8 coefficients."""
 
-    def __init__(self, ac: Aircraft, cubic: eom.CubicModel, amp: mts.AmplitudeEquations | None = None):
+    def __init__(self, ac: Aircraft, cubic: eom.CubicModel, amp: mts.AmplitudeEquations | None = None,
+                 generated: dict | None = None):
+        """``amp`` defaults to Eq. 10's amplitude equations; ``generated`` is what :func:`sources` gave for
+        ``cubic`` and ``amp`` before (the rule generate_code stores it), used instead of generating it again."""
         self.aircraft, self.cubic = ac, cubic
-        super().__init__(sources(cubic, amp or mts.eq10_amplitude_equations()))
+        super().__init__(generated if generated is not None else sources(cubic, amp or mts.eq10_amplitude_equations()))
 
     @cached_property
     def linear(self) -> Linearisation:

@@ -13,9 +13,10 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from . import dop853
+from .models import output_grid
 from .rhs import RHS, compile_rhs, lambdify_rhs
 
-__all__ = ["RTOL", "ATOL", "DT_S", "STEP_LIMIT", "Simulation", "simulate", "output_grid", "benchmark"]
+__all__ = ["RTOL", "ATOL", "DT_S", "STEP_LIMIT", "Simulation", "simulate", "benchmark"]
 
 #: Default tolerances, output step (s) and accepted-step limit of the numba integrator.
 RTOL = 1e-10
@@ -139,12 +140,6 @@ def _simulate_scipy(fun, args, x0, t0, t_end, t_eval, rtol, atol, method, max_st
         x_stop = sol.y[:, -1] if sol.y.size else x0
         message = f"integrator failed near t = {t_stop:.6g}: {sol.message}"
     return status, message, sol.t, sol.y, t_stop, np.asarray(x_stop), int(sol.nfev), 0, wall
-
-
-def output_grid(t_end, dt, t0=0.0) -> np.ndarray:
-    """The uniform output grid t0 + k dt, k = 0, 1, ..., never past t_end."""
-    n = int(np.floor((t_end - t0) / dt + 1e-9)) + 1
-    return np.minimum(t0 + dt * np.arange(n), t_end)   # guard round-off past t_end
 
 
 def simulate(rhs, x0, t_end, *, params=None, rtol=RTOL, atol=ATOL, method="DOP853",

@@ -15,6 +15,25 @@ rule derive_mts:
         "../scripts/derive_mts.py"
 
 
+rule generate_code:
+    """Once per reading, what the later rules evaluate without generating it again: both right-hand sides
+    (compiled into the cache of wingrock.rhs on the way) and the sources of the MTS parameters, which
+    simulate_case and compare_branch run without sympy and analyse_mts and analyse_theory without lambdify."""
+    input:
+        code=source_files("workflow/scripts/generate_code.py"),
+        aircraft=rules.parse_appendix.output.json,
+        coefficients=rules.derive_eom.output.json,
+        amplitude_equations=rules.derive_mts.output.json,
+    output:
+        json=f"{RES}/eom/{{reading}}/code.json",
+    log:
+        f"{RES}/logs/generate_code/{{reading}}.log",
+    benchmark:
+        f"{RES}/benchmarks/generate_code/{{reading}}.tsv"
+    script:
+        "../scripts/generate_code.py"
+
+
 # A checkpoint: the regime and the onset it finds place the angles that the later rules simulate and draw.
 checkpoint analyse_mts:
     input:
@@ -22,6 +41,7 @@ checkpoint analyse_mts:
         aircraft=rules.parse_appendix.output.json,
         coefficients=rules.derive_eom.output.json,
         amplitude_equations=rules.derive_mts.output.json,
+        generated=rules.generate_code.output.json,
         linear=rules.analyse_linear.output.json,
     output:
         csv=f"{RES}/analysis/{{reading}}/parameters.csv",

@@ -25,9 +25,7 @@ rule compare_branch:
         code=source_files("workflow/scripts/compare_branch.py"),
         branch=rules.continue_branch.output.csv,
         continuation=rules.continue_branch.output.summary,
-        aircraft=rules.parse_appendix.output.json,
-        coefficients=rules.derive_eom.output.json,
-        amplitude_equations=rules.derive_mts.output.json,
+        generated=rules.generate_code.output.json,
         simulations=lambda w: simulations(w.reading, "sweep_deg"),
     output:
         csv=f"{RES}/continuation/{{reading}}/comparison.csv",
@@ -50,7 +48,7 @@ rule analyse_theory:
         continuation=rules.continue_branch.output.summary,
         aircraft=rules.parse_appendix.output.json,
         coefficients=rules.derive_eom.output.json,
-        amplitude_equations=rules.derive_mts.output.json,
+        generated=rules.generate_code.output.json,
         analysis=f"{RES}/analysis/{{reading}}/summary.json",
     output:
         csv=f"{RES}/continuation/{{reading}}/orders.csv",

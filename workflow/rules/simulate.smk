@@ -16,24 +16,6 @@ rule compile_integrator:
         "../scripts/compile_integrator.py"
 
 
-rule generate_code:
-    """Once per reading, what every simulate_case job of it evaluates, generated from the symbolic models
-    (both right-hand sides compiled into the cache of wingrock.rhs on the way)."""
-    input:
-        code=source_files("workflow/scripts/generate_code.py"),
-        aircraft=rules.parse_appendix.output.json,
-        coefficients=rules.derive_eom.output.json,
-        amplitude_equations=rules.derive_mts.output.json,
-    output:
-        json=f"{RES}/eom/{{reading}}/code.json",
-    log:
-        f"{RES}/logs/generate_code/{{reading}}.log",
-    benchmark:
-        f"{RES}/benchmarks/generate_code/{{reading}}.tsv"
-    script:
-        "../scripts/generate_code.py"
-
-
 rule simulate_case:
     input:
         code=source_files("workflow/scripts/simulate_case.py"),

@@ -12,7 +12,8 @@ from wingrock.pipeline import alpha0_grid, angle_key, log, run_step
 def main(sm):
     ac = aircraft.load(sm.input.aircraft)
     amp = mts.AmplitudeEquations.from_dict(read_json(sm.input.amplitude_equations))
-    P = predict.Predictor(ac, eom.from_dict(read_json(sm.input.coefficients)), amp)
+    P = predict.Predictor(ac, eom.from_dict(read_json(sm.input.coefficients)),
+                          generated=read_json(sm.input.generated)["parameters"])
     lin = read_json(sm.input.linear)
     lo, hi = ac.validity["alpha0_min"], ac.validity["alpha0_max"]
     alphas = alpha0_grid(sm.params.grid, ac.validity)

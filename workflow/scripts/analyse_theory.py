@@ -3,7 +3,7 @@ branch (orders.csv, one column per order), p1 at the Hopf point three ways, the 
 fifth-order prediction at every simulated angle (summary part) and its time history at the limit-cycle angle."""
 import numpy as np
 
-from wingrock import aircraft, cases, eom, mts, predict, simulate, theory
+from wingrock import aircraft, eom, models, predict, theory
 from wingrock.files import read_json, read_table, write_json, write_table
 from wingrock.pipeline import angle_key, log, run_step
 
@@ -24,25 +24,25 @@ def main(sm):
     order = np.argsort(a)
     a, reference = a[order], reference[order]
     # one predictor from the derived amplitude equations and one normal form per order serve every step below
-    predictor = predict.Predictor(ac, cubic, mts.AmplitudeEquations.from_dict(read_json(sm.input.amplitude_equations)))
-    models = theory.normal_forms(ac)
-    amplitudes = theory.order_amplitudes(ac, cubic, a, predictor, models)
-    summary = theory.theory_summary(ac, cubic, a, reference, hopf, amplitudes, predictor, models)
+    predictor = predict.Predictor(ac, cubic, generated=read_json(sm.input.generated)["parameters"])
+    forms = theory.normal_forms(ac)
+    amplitudes = theory.order_amplitudes(ac, cubic, a, predictor, forms)
+    summary = theory.theory_summary(ac, cubic, a, reference, hopf, amplitudes, predictor, forms)
     log.info("p1 at the Hopf point %s; accuracy %s", summary["p1_hopf"],
              {k: v for k, v in summary.items() if k in ("paper", *theory.ORDERS)})
     with np.errstate(invalid="ignore", divide="ignore"):
         write_table(sm.output.csv, {"alpha0_deg": a, "beta_amp_continuation": reference,
                                     **{f"beta_amp_{k}": v for k, v in amplitudes.items()},
                                     **{f"relative_error_{k}": v / reference - 1 for k, v in amplitudes.items()}})
-    fifth = models["fifth_order"]
+    fifth = forms["fifth_order"]
     placed = read_json(sm.input.analysis)["angles"]
     write_json({"theory": summary, "cases": {angle_key(x): {"analytic_fifth_order": fifth.steady(x)}
                                              for x in placed["cases_deg"]}}, sm.output.summary)
     # the fifth-order history at the limit-cycle angle (Fig. 6), from the simulations' initial state
     alpha0, sim = placed["limit_cycle_deg"], sm.params.simulation
-    _, x0 = cases.initial_states(float(eom.Constants.of(ac).gV), alpha0,
-                                 cases.initial_attitude(sim["initial_attitude"], ac.stated))
-    t = simulate.output_grid(min(sim["t_end_s"], HISTORY_S), sim["dt_s"])
+    _, x0 = models.initial_states(float(eom.Constants.of(ac).gV), alpha0,
+                                 models.initial_attitude(sim["initial_attitude"], ac.stated))
+    t = models.output_grid(min(sim["t_end_s"], HISTORY_S), sim["dt_s"])
     nf = fifth.normal_form(alpha0)
     states = (np.full((len(eom.Y), t.size), np.nan) if nf is None
               else theory.history(nf, x0[0], x0[3], t, eom.Y.index(eom.beta)))

@@ -1,7 +1,7 @@
 """Rule benchmark_simulation: the 31 deg case with the compiled and with a plain-lambdify rhs."""
 import math
 
-from wingrock import aircraft, cases, eom, simulate
+from wingrock import aircraft, eom, models, simulate
 from wingrock.files import write_json
 from wingrock.pipeline import log, run_step
 
@@ -9,8 +9,8 @@ from wingrock.pipeline import log, run_step
 def main(sm):
     ac = aircraft.load(sm.input.aircraft)
     alpha0, s = float(sm.wildcards.alpha0), sm.params.simulation
-    y0, _ = cases.initial_states(float(eom.Constants.of(ac).gV), alpha0,
-                                 cases.initial_attitude(s["initial_attitude"], ac.stated))
+    y0, _ = models.initial_states(float(eom.Constants.of(ac).gV), alpha0,
+                                 models.initial_attitude(s["initial_attitude"], ac.stated))
     result = simulate.benchmark(eom.Y, eom.as_floats(eom.full_model(ac)), y0, s["t_end_s"], params=(eom.a0,),
                                 param_values=[math.radians(alpha0)], rtol=s["rtol"], atol=s["atol"], dt=s["dt_s"],
                                 repeat=3)

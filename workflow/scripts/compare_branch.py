@@ -8,8 +8,8 @@ import math
 
 import numpy as np
 
-from wingrock import aircraft, eom, mts, predict
 from wingrock.files import read_json, read_table, write_json, write_table
+from wingrock.parameters import Parameters
 from wingrock.pipeline import log, run_step
 from wingrock.regime import longest_run
 
@@ -33,8 +33,7 @@ def main(sm):
         branch = {k: v[: turns[0] + 1] for k, v in branch.items()}
     if steps[0] < 0:  # a subcritical branch runs towards smaller alpha0
         branch = {k: v[::-1] for k, v in branch.items()}
-    P = predict.Predictor(aircraft.load(sm.input.aircraft), eom.from_dict(read_json(sm.input.coefficients)),
-                          mts.AmplitudeEquations.from_dict(read_json(sm.input.amplitude_equations)))
+    P = Parameters(read_json(sm.input.generated)["parameters"])  # the MTS parameters, without sympy
 
     def amplitude(alpha0):  # Eq. 49, stable or unstable cycle; nan where it is not real
         par = P.parameters_or_none(alpha0)

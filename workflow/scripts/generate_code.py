@@ -1,6 +1,6 @@
 """Rule generate_code: the compiled right-hand sides of both models and the sources of the MTS parameters of
 one reading, so that the simulate_case jobs need no sympy (and find both fields compiled in the cache)."""
-from wingrock import aircraft, cases, eom, mts, predict
+from wingrock import aircraft, eom, models, mts, predict
 from wingrock.files import read_json, write_json
 from wingrock.pipeline import log, run_step
 
@@ -9,9 +9,9 @@ def main(sm):
     ac = aircraft.load(sm.input.aircraft)
     cubic = eom.from_dict(read_json(sm.input.coefficients))
     amp = mts.AmplitudeEquations.from_dict(read_json(sm.input.amplitude_equations))
-    models = cases.Models.derive(ac, cubic)
-    log.info("generated and compiled both right-hand sides in %.1f s", models.full.compile_time + models.cubic.compile_time)
-    write_json({"models": models.to_dict(), "parameters": predict.sources(cubic, amp)}, sm.output.json)
+    fields = models.Models.derive(ac, cubic)
+    log.info("generated and compiled both right-hand sides in %.1f s", fields.full.compile_time + fields.cubic.compile_time)
+    write_json({"models": fields.to_dict(), "parameters": predict.sources(cubic, amp)}, sm.output.json)
 
 
 run_step(main, snakemake)  # noqa: F821 - injected by Snakemake

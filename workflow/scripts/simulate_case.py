@@ -1,7 +1,7 @@
 """Rule simulate_case: both models and the analytic solution at one alpha0 (Sec. III.C, IV)."""
 import numpy as np
 
-from wingrock import aircraft, cases, simulate
+from wingrock import aircraft, cases, models
 from wingrock.files import read_json, write_json, write_table
 from wingrock.parameters import Parameters
 from wingrock.pipeline import angle_key, log, run_step
@@ -15,14 +15,14 @@ def main(sm):
     generated = read_json(sm.input.generated)
     alpha0 = float(sm.wildcards.alpha0)
     settings = cases.Settings.from_config(sm.params.simulation)
-    attitude = cases.initial_attitude(sm.params.simulation["initial_attitude"], ac.stated)
-    models = cases.Models.from_dict(generated["models"])
-    log.info("loaded both right-hand sides in %.1f s", models.full.compile_time + models.cubic.compile_time)
-    runs = cases.simulate_models(models, alpha0, attitude, settings)
+    attitude = models.initial_attitude(sm.params.simulation["initial_attitude"], ac.stated)
+    fields = models.Models.from_dict(generated["models"])
+    log.info("loaded both right-hand sides in %.1f s", fields.full.compile_time + fields.cubic.compile_time)
+    runs = cases.simulate_models(fields, alpha0, attitude, settings)
     for name, (sim, result) in runs.items():
         log.info("%s at %.1f deg: %s (%.2f s wall)", name, alpha0, sim.message, sim.wall_time)
     case = {name: result for name, (_, result) in runs.items()}
-    t = simulate.output_grid(settings.t_end, settings.dt)
+    t = models.output_grid(settings.t_end, settings.dt)
     # histories on the full output grid (nan after an early stop)
     histories = {}
     for name, (sim, _) in runs.items():
@@ -36,7 +36,7 @@ def main(sm):
     try:
         if par is None:
             raise ValueError("no lateral oscillation (omega1^2 <= 0): the theory has no solution here")
-        resp, measured = cases.analytic_response(par, models, alpha0, attitude, settings)
+        resp, measured = cases.analytic_response(par, fields, alpha0, attitude, settings)
     except ValueError as err:  # a regime the analytic solution does not cover: say so, keep the simulations
         log.info("no analytic solution at %.1f deg: %s", alpha0, err)
         case["analytic_time_history"] = {"limit_cycle": False, "envelope": "none", "reason": str(err)}
