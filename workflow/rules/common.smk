@@ -37,6 +37,13 @@ def history(key):
     return lambda w: f"{RES}/simulations/{R}/{angle_key(angles(R)[key])}.csv"
 
 
+def figures_first(wildcards):
+    """Scheduling priority of the per-reading jobs: those of the figures' reading (and the figures, priority 1)
+    before the other readings', whose short jobs then fill both cores at the end instead of one last figure
+    running alone (~2 s of a 45 s build)."""
+    return 1 if wildcards.reading == R else 0
+
+
 # One papermill-executed notebook per figure (workflow/rules/notebooks.smk). "inputs" are named inputs of the
 # rule, passed to the notebook as parameters of the same name; "params" are further parameters and "caption"
 # the figure angles its caption states (functions of the wildcards allowed).

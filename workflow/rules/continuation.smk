@@ -16,6 +16,7 @@ rule continue_branch:
         f"{RES}/logs/continue_branch/{{reading}}.log",
     benchmark:
         f"{RES}/benchmarks/continue_branch/{{reading}}.tsv"
+    priority: figures_first
     script:
         "../scripts/continue_branch.py"
 
@@ -36,6 +37,7 @@ rule compare_branch:
         f"{RES}/logs/compare_branch/{{reading}}.log",
     benchmark:
         f"{RES}/benchmarks/compare_branch/{{reading}}.tsv"
+    priority: figures_first
     script:
         "../scripts/compare_branch.py"
 
@@ -61,5 +63,6 @@ rule analyse_theory:
         f"{RES}/logs/analyse_theory/{{reading}}.log",
     benchmark:
         f"{RES}/benchmarks/analyse_theory/{{reading}}.tsv"
+    priority: figures_first
     script:
         "../scripts/analyse_theory.py"

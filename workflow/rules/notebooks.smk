@@ -40,5 +40,6 @@ for _name, _spec in FIGURE_NOTEBOOKS.items():
             parameters=_notebook_parameters(_name, _spec.get("params", {})),
             inputs=list(_spec["inputs"]),
             caption=lambda w, angles=_spec.get("caption"): {"angles": angles(w) if angles else []},
+        priority: 1
         script:
             "../scripts/run_notebook.py"

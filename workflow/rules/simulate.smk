@@ -31,6 +31,7 @@ rule simulate_case:
         f"{RES}/logs/simulate_case/{{reading}}_{{alpha0}}.log",
     benchmark:
         f"{RES}/benchmarks/simulate_case/{{reading}}_{{alpha0}}.tsv"
+    priority: figures_first
     script:
         "../scripts/simulate_case.py"
 
