@@ -25,6 +25,7 @@ import sympy as sp
 
 from . import expressions, series
 from .aircraft import Aircraft
+from .parameters import ROOTS, frequency
 
 a0 = sp.Symbol("alpha0", real=True)
 beta, phi, theta = sp.symbols("beta phi theta", real=True)
@@ -301,14 +302,10 @@ def named_functions(cubic: CubicModel):
     named = cubic.named()
     # docstring_limit=0: the same functions without printing each expression once more for its docstring
     out = {n: sp.lambdify(a0, e, "math", docstring_limit=0) for n, e in named.items() if "^2" not in n}
-    for name, square in (("omega1", "omega1^2"), ("Omega", "Omega^2")):
-        out[name] = _root(sp.lambdify(a0, named[square], "math", docstring_limit=0))
+    for name in ROOTS:
+        square = sp.lambdify(a0, named[f"{name}^2"], "math", docstring_limit=0)
+        out[name] = lambda a, square=square: frequency(square(a))
     return out
-
-
-def _root(square):
-    """sqrt of a frequency squared, nan where it is negative (no oscillation there)."""
-    return lambda a: math.sqrt(x) if (x := square(a)) >= 0 else math.nan
 
 
 def markdown(cubic: CubicModel, reading: str, angles_deg, values=None) -> str:

@@ -13,13 +13,18 @@ from __future__ import annotations
 import builtins
 import math
 
-__all__ = ["ROOTS", "NAMESPACE", "Parameters"]
+__all__ = ["ROOTS", "NAMESPACE", "frequency", "Parameters"]
 
 #: Coefficients whose sources give their square: omega1, Omega are its root (nan where it is negative).
 ROOTS = ("omega1", "Omega")
 #: The globals of a function lambdify generates for module "math" (its translations included).
 NAMESPACE = {**{n: getattr(math, n) for n in dir(math) if not n.startswith("_")},
              "E": math.e, "Abs": abs, "ceiling": math.ceil, "ln": math.log, "builtins": builtins, "range": range}
+
+
+def frequency(square: float) -> float:
+    """A frequency from its square (omega1, Omega): the root, nan where the square is negative (no oscillation)."""
+    return math.sqrt(square) if square >= 0 else math.nan
 
 
 def _function(source: str):
@@ -45,9 +50,7 @@ class Parameters:
         """Eq. 8 coefficients under their paper names at alpha0."""
         a = math.radians(alpha0_deg)
         out = {n: f(a) for n, f in self._coefficients.items()}
-        for n in ROOTS:
-            out[n] = math.sqrt(out[n]) if out[n] >= 0 else math.nan
-        return out
+        return out | {n: frequency(out[n]) for n in ROOTS}
 
     def parameters(self, alpha0_deg: float) -> dict[str, float]:
         """mu, p1..p5, nu, q1..q5, omega1, Omega, omega2, u1, vartheta, c2, m0..m2 and kappa1."""
