@@ -40,6 +40,11 @@ from types import SimpleNamespace
 import pytest
 import yaml
 
+# One BLAS thread in the test process: its linear algebra is small, and a second OpenBLAS thread only spins
+# against the pipeline builds that share the two cores (one run each: 273 s and 519 s of CPU without, 255 s
+# and 482 s with). Snakemake sets the jobs' own (threads: 1). Before any test module imports numpy.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 REPO_ROOT = Path(__file__).resolve().parents[1]
 OUTPUT_DIR = REPO_ROOT / "tests" / "_output"
 DATA = REPO_ROOT / "data" / "generic_fighter.txt"
