@@ -41,7 +41,7 @@ def main(sm):
     # the fifth-order history at the limit-cycle angle (Fig. 6), from the simulations' initial state
     alpha0, sim = placed["limit_cycle_deg"], sm.params.simulation
     _, x0 = models.initial_states(float(eom.Constants.of(ac).gV), alpha0,
-                                 models.initial_attitude(sim["initial_attitude"], ac.stated))
+                                  models.initial_attitude(sim["initial_attitude"], ac.stated))
     t = models.output_grid(min(sim["t_end_s"], HISTORY_S), sim["dt_s"])
     nf = fifth.normal_form(alpha0)
     states = (np.full((len(eom.Y), t.size), np.nan) if nf is None

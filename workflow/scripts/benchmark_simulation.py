@@ -10,7 +10,7 @@ def main(sm):
     ac = aircraft.load(sm.input.aircraft)
     alpha0, s = float(sm.wildcards.alpha0), sm.params.simulation
     y0, _ = models.initial_states(float(eom.Constants.of(ac).gV), alpha0,
-                                 models.initial_attitude(s["initial_attitude"], ac.stated))
+                                  models.initial_attitude(s["initial_attitude"], ac.stated))
     result = simulate.benchmark(eom.Y, eom.as_floats(eom.full_model(ac)), y0, s["t_end_s"], params=(eom.a0,),
                                 param_values=[math.radians(alpha0)], rtol=s["rtol"], atol=s["atol"], dt=s["dt_s"],
                                 repeat=3)
