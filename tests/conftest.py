@@ -8,16 +8,21 @@ so that they also check that the default aircraft's results survive them. The bu
 are moved behind the others (:func:`pytest_collection_modifyitems`) and wait for it in their fixture:
 
 * ``pipeline``: the default aircraft, every figure, summary and report (:data:`BUILD_TARGETS`);
-* ``second_pipeline``: a second clean build of the same targets in its own folder (the determinism test);
-* ``regime_builds``: the test aircraft of tests/data/ with a small configuration (:data:`SMALL`), the first
-  in the default build's folder after it (its results must come out untouched), the others in their own;
+* ``regime_builds``: the test aircraft of tests/data/ with a small configuration (:data:`SMALL`), each drawing
+  the figures of :data:`REGIME_FIGURES`: the supercritical one in the default build's folder after it (whose
+  results must come out untouched), the subcritical one in its own, the stable one after the twin in its;
+* ``supercritical_twin``: a second clean build of the supercritical test aircraft, the same targets and
+  configuration in a folder of its own (the determinism test);
 * ``pipeline_idle``: the default build's folder once every build in it has finished (for tests that run
   Snakemake there themselves).
 
 A selection without these fixtures (``pytest tests/test_mts.py``) starts no build. The builds that nothing
-waits for early (the second clean build, the test aircraft in their own folders) run at lower priority
-(:data:`BACKGROUND_NICE`), so that the default build, the test aircraft after it and the unit tests get the
-cores first. The DOP853 port is compiled into numba's cache while the test modules are imported, before any
+waits for early (the twin, the test aircraft in their own folders) run at lower priority
+(:data:`BACKGROUND_NICE`), so that the default build, the test aircraft after it, the bad inputs there and the
+unit tests get the cores first, and the others take what they leave. Each build is a process group of the
+test session, not a session of its own: the kernel's autogroup scheduling shares the CPU equally between
+sessions whatever their nice (the suite took 148 s with the builds in sessions of their own, 134 s without).
+The DOP853 port is compiled into numba's cache while the test modules are imported, before any
 build starts, so the builds side by side do not each compile it cold. (pytest-xdist would duplicate the
 session's builds per worker unless they were coordinated through files; on the 2-core machine ``-n 2`` made
 the unit tests alone slower, 117 s against 94 s, and 20 % more CPU, so the suite runs in one process.)
@@ -68,6 +73,25 @@ SMALL = {"readings": ["R1"], "reading": "R1", "alpha0_grid": {"points": 41},
 #: test aircraft (tests/data/<name>.txt) -> its regime (each file's header says which term was changed to get it).
 REGIME_AIRCRAFT = {"supercritical_fighter": "supercritical", "subcritical_fighter": "subcritical",
                    "stable_fighter": "no_onset"}
+#: test aircraft -> the figures its build draws. The supercritical one draws all seven, at its own angles. The
+#: others draw those whose code takes a path of its own in their regime; their other figures would draw the
+#: same curves from other numbers, at about 2.5 s of CPU each. Subcritical: histories that stop where the
+#: motion leaves the validity range (Figs. 5-7) and an unstable branch with a fold. No onset: mu without a root
+#: (Fig. 4) and no branch at all (empty tables).
+REGIME_FIGURES = {"supercritical_fighter": FIGURES,
+                  "subcritical_fighter": ("fig5", "fig6", "fig7", "fig_bifurcation"),
+                  "stable_fighter": ("fig4", "fig_bifurcation")}
+
+
+def regime_targets(name):
+    """What a test aircraft's build makes: everything of the default target (Snakefile, rule all) but the
+    figures outside :data:`REGIME_FIGURES`."""
+    res = f"results/{name}"
+    return [f"{res}/summary.json", f"{res}/report/replication.md",
+            *(f"{res}/eom/R1/coefficients.{e}" for e in ("csv", "md")),
+            *(f"{res}/analysis/R1/{n}" for n in ("parameters.csv", "formulas.md")),
+            *(f"{res}/{d}/{n}.{e}" for n in REGIME_FIGURES[name]
+              for d, e in (("figures", "png"), ("figures", "pdf"), ("figures", "csv"), ("notebooks", "ipynb")))]
 
 
 def _link_inputs(workdir):
@@ -80,12 +104,13 @@ def _link_inputs(workdir):
 
 
 def _snakemake_command(workdir, targets, config_overrides=None, extra_args=()):
-    cmd = [sys.executable, "-m", "snakemake", "-c2", "--directory", str(workdir)]
+    # the targets first: --configfile takes every argument up to the next option
+    cmd = [sys.executable, "-m", "snakemake", "-c2", "--directory", str(workdir), *targets]
     if config_overrides:
         overrides = Path(workdir) / "config_overrides.yaml"
         overrides.write_text(yaml.safe_dump(config_overrides))
         cmd += ["--configfile", str(overrides)]
-    return [*cmd, *extra_args, *targets]
+    return [*cmd, *extra_args]
 
 
 def _failure(proc, cmd):
@@ -161,9 +186,10 @@ class Build:
                 if self._stopped:
                     self._error = "stopped at the end of the session"
                     return
-                # a session of its own, so that stop() reaches Snakemake's jobs as well
+                # a process group of its own, so that stop() reaches Snakemake's jobs as well; not a session of
+                # its own, which the kernel's autogroup scheduling would give an equal share whatever its nice
                 self._popen = subprocess.Popen(self._cmd, cwd=self.workdir, stdout=subprocess.PIPE,
-                                               stderr=subprocess.PIPE, text=True, start_new_session=True)
+                                               stderr=subprocess.PIPE, text=True, process_group=0)
                 if self.nice:  # before Snakemake has parsed the workflow, let alone started a job
                     os.setpriority(os.PRIO_PROCESS, self._popen.pid, self.nice)
             out, err = self._popen.communicate()
@@ -190,19 +216,32 @@ class Build:
         return self.workdir
 
 
-#: Priority of the builds that run beside the critical path (default build, then the first test aircraft in
-#: its folder, then the bad inputs there), which the unit tests run beside as well.
-BACKGROUND_NICE = 5
+#: Priority (nice) of the builds that run beside the critical path (the default build, then the first test
+#: aircraft in its folder, then the bad inputs there), which the unit tests run beside as well.
+BACKGROUND_NICE = 10
 PIPELINE = Build("pipeline", BUILD_TARGETS)
-SECOND_PIPELINE = Build("pipeline_again", BUILD_TARGETS, nice=BACKGROUND_NICE)
-REGIME_BUILDS = {name: Build(f"aircraft_{name}", [], {**SMALL, "aircraft": f"tests/data/{name}.txt"},
-                             after=PIPELINE if i == 0 else None, nice=0 if i == 0 else BACKGROUND_NICE)
-                 for i, name in enumerate(REGIME_AIRCRAFT)}
+
+
+def _regime_build(folder, name, **kwargs):
+    return Build(folder, regime_targets(name), {**SMALL, "aircraft": f"tests/data/{name}.txt"}, **kwargs)
+
+
+#: The determinism test's second build: the supercritical test aircraft once more, from nothing, in a folder of
+#: its own. The stable test aircraft is built after it in that folder, so that the two reuse its shared steps.
+SUPERCRITICAL_TWIN = _regime_build("aircraft_supercritical_fighter_again", "supercritical_fighter",
+                                   nice=BACKGROUND_NICE)
+REGIME_BUILDS = {
+    "supercritical_fighter": _regime_build("aircraft_supercritical_fighter", "supercritical_fighter", after=PIPELINE),
+    "subcritical_fighter": _regime_build("aircraft_subcritical_fighter", "subcritical_fighter", nice=BACKGROUND_NICE),
+    "stable_fighter": _regime_build("aircraft_stable_fighter", "stable_fighter", after=SUPERCRITICAL_TWIN,
+                                    nice=BACKGROUND_NICE),
+}
+assert set(REGIME_BUILDS) == set(REGIME_AIRCRAFT)
 #: fixture -> the builds it waits for, in the order they are started.
-BUILDS_OF = {"pipeline": [PIPELINE], "second_pipeline": [SECOND_PIPELINE],
-             "regime_builds": [PIPELINE, *REGIME_BUILDS.values()], "pipeline_idle": [PIPELINE]}
+BUILDS_OF = {"pipeline": [PIPELINE], "regime_builds": [PIPELINE, *REGIME_BUILDS.values()],
+             "supercritical_twin": [SUPERCRITICAL_TWIN], "pipeline_idle": [PIPELINE]}
 #: fixture -> place in the run order (0: tests without a build; the others after them in this order).
-STAGE = {"pipeline": 1, "second_pipeline": 2, "regime_builds": 3, "pipeline_idle": 4}
+STAGE = {"pipeline": 1, "pipeline_idle": 2, "regime_builds": 3, "supercritical_twin": 4}
 
 
 def _stage(item):
@@ -228,7 +267,7 @@ def pytest_collection_finish(session):
 
 def pytest_sessionfinish(session):
     """A build nobody waited for (a failure with -x, an interrupt) is stopped, not left running."""
-    for build in (PIPELINE, SECOND_PIPELINE, *REGIME_BUILDS.values()):
+    for build in (PIPELINE, *REGIME_BUILDS.values(), SUPERCRITICAL_TWIN):
         build.stop()
 
 
@@ -251,12 +290,6 @@ def pipeline():
 
 
 @pytest.fixture(scope="session")
-def second_pipeline(pipeline):
-    """The working directory of a second clean build of the same targets, made in a folder of its own."""
-    return SECOND_PIPELINE.wait()
-
-
-@pytest.fixture(scope="session")
 def regime_builds(pipeline):
     """{test aircraft: its results folder} once each is built with :data:`SMALL`; the first is built in the
     default build's working directory, whose results must come out of it untouched."""
@@ -266,6 +299,12 @@ def regime_builds(pipeline):
     assert snapshot(pipeline / DEFAULT) == first.before, \
         "a test aircraft's build changed the default aircraft's results"
     return {name: build.workdir / "results" / name for name, build in REGIME_BUILDS.items()}
+
+
+@pytest.fixture(scope="session")
+def supercritical_twin(regime_builds):
+    """The working directory of the second clean build of the first test aircraft (:data:`SUPERCRITICAL_TWIN`)."""
+    return SUPERCRITICAL_TWIN.wait()
 
 
 @pytest.fixture(scope="session")

@@ -12,14 +12,12 @@ Snakemake and wingrock). tests/test_checks.py checks the same messages once more
 (wingrock.checks.check_inputs).
 
 What only a separate process can show is checked end to end on the session's default build for one case of
-each kind of input (:data:`E2E`): ``snakemake -c2`` on the default target with the bad input must exit with
+each source of input (:data:`E2E`): ``snakemake -c2`` on the default target with the bad input must exit with
 status 1, print the one line last, build no DAG and start no job, and leave every file under results/ byte
-for byte as it was. The kinds: an edited term line of the data file, a data file cut short, a misspelt
-nested key of a --configfile override, a --configfile and a --config setting checked together (the command
-line is blamed), --config items as a list (numbers coerced from the command-line strings, checked against
-the aircraft's validity range) and as a mapping, and a missing aircraft file. Their messages come from the
-same check_at_start as in the in-process runs, so the other cases would add 1.5 s each and no check a
-process can make that these do not.
+for byte as it was. The sources: a term line of the data file, a nested key of a --configfile override, and
+--config items as a list (numbers coerced from the command-line strings, checked against the aircraft's
+validity range). Every other case stops in the same check_at_start, before the DAG, as its in-process run
+shows, so a process of its own (about 2 s of CPU) would check nothing these three do not.
 """
 
 import contextlib
@@ -35,9 +33,7 @@ from snakemake import cli
 
 BY_ID = {c.id: c for c in CASES}
 #: One corpus case per kind of input, run as a separate snakemake process on the default build.
-E2E = ("symmetry_violation", "truncated_after_a_term_line", "config_misspelt_nested_key",
-       "cli_run_shortened_below_window", "cli_case_outside_validity", "cli_out_of_range_in_mapping",
-       "cli_missing_aircraft_file")
+E2E = ("symmetry_violation", "config_misspelt_nested_key", "cli_case_outside_validity")
 
 
 def snakemake_in_process(args):
@@ -86,15 +82,11 @@ def test_bad_input_stops_snakemake_with_one_line(case, workdir, tmp_path, monkey
     assert_one_line(status, err, message)
 
 
-def test_end_to_end_cases_cover_every_kind_of_input():
+def test_end_to_end_cases_cover_every_source_of_input():
     cases = [BY_ID[i] for i in E2E]  # a renamed case fails here, not silently
     assert any(c.data and c.message.split(":")[1].isdigit() for c in cases)    # {data}:<line>: ...
-    assert any(c.data and "without the closing [end] line" in c.message for c in cases)
     assert any(c.configfile and not c.config for c in cases)
-    assert any(c.configfile and c.config for c in cases)
     assert any(c.config and not c.configfile and not c.data and "=[" in c.config[-1] for c in cases)   # a list
-    assert any(c.config and not c.configfile and not c.data and "={" in c.config[-1] for c in cases)   # a mapping
-    assert any("no such file" in c.message for c in cases)
 
 
 @pytest.fixture(scope="module")

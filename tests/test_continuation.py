@@ -168,13 +168,14 @@ def six_state_system():
 @pytest.fixture(scope="module")
 def six():
     u, fu, a, T, f, mu, omega = six_state_system()
-    result = C.hopf_continuation(u, fu, a, ALPHA_RANGE, ORBIT_RANGE, orbit_dsmax=0.01)
+    result = C.hopf_continuation(u, fu, a, ALPHA_RANGE, ORBIT_RANGE)
     return result, T, f, sp.lambdify(a, mu), sp.lambdify(a, omega)
 
 
 def test_six_state_hopf_and_closed_forms(six):
-    """Its setup (the `six` fixture, about 10 s) is an AUTO continuation of six coupled states in steps of
-    orbit_dsmax = 0.01 from the Hopf point to 36 deg: the size of the aircraft's problem, with closed forms."""
+    """Its setup (the `six` fixture, about 4 s) is an AUTO continuation of six coupled states from the Hopf
+    point to 36 deg in the aircraft's steps (orbit_dsmax = 0.05, config.yaml): the size of the aircraft's
+    problem, with closed forms."""
     r, T, _, mu, omega = six
     assert len(r.hopf) == 1
     assert r.hopf[0].alpha0 == pytest.approx(C0, abs=1e-6)

@@ -158,22 +158,25 @@ def test_figure_kernels_do_not_import_sympy():
     assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout == "False\n"
 
 
-def test_two_clean_builds_are_byte_identical(pipeline, second_pipeline):
-    """A second build from scratch gives byte-identical figures (PNG, PDF), data (CSV, JSON), executed
-    notebooks and report; the executed notebooks carry no run times.
+def test_two_clean_builds_are_byte_identical(regime_builds, supercritical_twin):
+    """Two builds from scratch of the supercritical test aircraft give byte-identical figures (PNG, PDF), data
+    (CSV, JSON), executed notebooks and report, and the executed notebooks carry no run times.
 
-    Costs a whole second build (about 85 s of a quiet 2-core machine): reproducibility is a property of two
-    clean builds, so it needs two. The session's default build is the first; the second is made in a folder
-    of its own (tests/_output/pipeline_again/), started in the background with the first (conftest.py), so
-    the test itself waits only for what is left of it."""
-    again = second_pipeline
-    built = sorted(p.relative_to(again) for p in (again / DEFAULT).rglob("*")
+    Reproducibility is a property of two clean builds, so it needs two: the first is the session's build of
+    that aircraft, in the default build's folder; the second is made in a folder of its own, started in the
+    background at the beginning of the session (conftest.py), so the test waits only for what is left of it.
+    They are the small configuration (conftest.SMALL), which runs every rule of the default target and writes
+    every kind of file, at about 30 s of CPU a build against about 90 s for the default aircraft's: the
+    default build's figures are checked against their baselines instead (above)."""
+    first = regime_builds["supercritical_fighter"].parents[1]
+    built = sorted(p.relative_to(supercritical_twin) for folder in ("supercritical_fighter", "shared")
+                   for p in (supercritical_twin / "results" / folder).rglob("*")
                    if p.is_file() and p.suffix in (".png", ".pdf", ".csv", ".json", ".ipynb", ".md")
                    and "benchmarks" not in p.parts and "logs" not in p.parts)
-    assert len(built) > 40
+    assert {p.suffix for p in built} == {".png", ".pdf", ".csv", ".json", ".ipynb", ".md"} and len(built) > 40
     for path in built:
-        assert (pipeline / path).read_bytes() == (again / path).read_bytes(), path
-    executed = (again / figure_outputs(FIGURES[0], DEFAULT)["notebook"]).read_text()
+        assert (first / path).read_bytes() == (supercritical_twin / path).read_bytes(), path
+    executed = (supercritical_twin / "results" / "supercritical_fighter" / "notebooks" / "fig2.ipynb").read_text()
     for stamp in ('"start_time"', '"end_time"', '"duration"', '"execution"'):
         assert stamp not in executed
 

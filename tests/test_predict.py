@@ -76,9 +76,11 @@ def test_namespace_is_lambdifys():
     assert all(NAMESPACE[k] is v for k, v in theirs.items())
 
 
-def test_a_simulation_job_gets_the_same_models_and_parameters_without_sympy(predictor, tmp_path):
+def test_a_simulation_job_gets_the_same_models_and_parameters_without_sympy(appendix, tmp_path):
     """generate_code's code.json (keys as written by the rule) read back in a fresh interpreter that imports only
-    what simulate_case imports: no sympy, and the same derivatives and parameters bit for bit."""
+    what simulate_case imports: no sympy, and the same derivatives and parameters bit for bit. One reading: the
+    way back does not depend on the terms (a fresh interpreter costs about 1.5 s)."""
+    predictor = appendix("R1").predictor
     fields = models.Models.derive(predictor.aircraft, predictor.cubic)
     code = {"models": fields.to_dict(), "parameters": predictor.sources}
     assert code["models"].keys() == {"full", "cubic", "gV"}

@@ -16,7 +16,7 @@ import re
 
 import numpy as np
 import pytest
-from conftest import DEFAULT, FIGURES, REPO_ROOT
+from conftest import DEFAULT, FIGURES, REGIME_FIGURES, REPO_ROOT
 from conftest import REGIME_AIRCRAFT as AIRCRAFT
 
 from wingrock import aircraft, angles, eom, linear, predict, regime
@@ -98,9 +98,10 @@ def test_subcritical_branch_is_unstable_and_below_the_onset(builds):
 
 
 @pytest.mark.parametrize("name", AIRCRAFT)
-def test_no_paper_value_and_every_figure(builds, name):
+def test_no_paper_value_and_its_figures(builds, name):
     """A file without [stated] gets no stated-results table, no 'paper'/'stated' column and none of the paper's
-    values (its theory is still named as the paper's); every figure is drawn."""
+    values (its theory is still named as the paper's); the figures of its build are drawn
+    (conftest.REGIME_FIGURES), and Fig. 4 names no paper value."""
     root = builds[name]
     report = (root / "report" / "replication.md").read_text()
     assert "## The stated results" not in report and "| statement | stated |" not in report
@@ -108,10 +109,25 @@ def test_no_paper_value_and_every_figure(builds, name):
     assert not re.search(r"\| (paper|stated) \|", report)
     assert "29.23 " not in report and "stated" not in _summary(builds, name)
     assert f"`tests/data/{name}.txt`" in report
-    for fig in FIGURES:
+    for fig in REGIME_FIGURES[name]:
         assert (root / "figures" / f"{fig}.png").stat().st_size > 0
-    assert not re.search(r"\bpaper\b", (root / "notebooks" / "fig4.ipynb").read_text())
-    assert (root / "figures" / "fig4.csv").read_text().splitlines()[0] == "alpha0_deg,mu,p1"
+    if "fig4" in REGIME_FIGURES[name]:
+        assert not re.search(r"\bpaper\b", (root / "notebooks" / "fig4.ipynb").read_text())
+        assert (root / "figures" / "fig4.csv").read_text().splitlines()[0] == "alpha0_deg,mu,p1"
+
+
+def test_the_smaller_figure_sets_draw_their_regimes_own_cases(builds):
+    """The figures the subcritical and the stable aircraft keep (conftest.REGIME_FIGURES) do draw what only
+    their regime has, and the supercritical aircraft draws every figure."""
+    sub, stable = builds["subcritical_fighter"] / "figures", builds["stable_fighter"] / "figures"
+    for fig in ("fig5", "fig6", "fig7"):  # histories cut short where the motion left the validity range
+        assert ",," in (sub / f"{fig}.csv").read_text(), fig
+    branch = np.genfromtxt(sub / "fig_bifurcation.csv", delimiter=",", names=True)["alpha0_deg"]
+    steps = np.diff(branch[np.isfinite(branch)])
+    assert (steps < 0).any() and (steps > 0).any()  # down to the fold and back
+    assert np.all(np.genfromtxt(stable / "fig4.csv", delimiter=",", names=True)["mu"] < 0)  # mu without a root
+    assert (stable / "fig_bifurcation.csv").read_text().count("\n") == 1  # no branch: the header alone
+    assert set(REGIME_FIGURES["supercritical_fighter"]) == set(FIGURES)
 
 
 def test_summary_keys(builds, pipeline):

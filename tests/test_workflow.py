@@ -1,4 +1,7 @@
-"""The Snakemake workflow: the DAG builds, and bad configuration values are named with their line."""
+"""The Snakemake workflow: the DAG builds, and bad configuration values are named with their line.
+
+That a bad input stops a real ``snakemake`` process before any job, with the same line, is checked end to end
+in tests/test_bad_inputs_e2e.py."""
 
 import subprocess
 import sys
@@ -53,26 +56,3 @@ def test_bad_config_value_names_file_line_and_key(tmp_path, old, new, needle, me
         check_inputs(yaml.safe_load(text), Sources((str(path),)), SCHEMA)
     assert str(err.value).startswith(f"{path}:{_line(text, needle)}:"), str(err.value)
     assert message in str(err.value)
-
-
-def test_snakemake_stops_on_a_bad_config_with_the_message(tmp_path):
-    text = CONFIG.read_text().replace("kinematics: exact", "kinematics: exakt")
-    path = _write(tmp_path, text)
-    out = subprocess.run([sys.executable, "-m", "snakemake", "-n", "-c1", "--configfile", str(path)],
-                         cwd=ROOT, capture_output=True, text=True)
-    assert out.returncode != 0
-    assert "config key 'kinematics'" in out.stderr + out.stdout
-
-
-def test_a_bad_data_file_stops_the_run_at_start_and_names_the_line(tmp_path):
-    good = (ROOT / "data" / "generic_fighter.txt").read_text(encoding="utf-8")
-    bad = tmp_path / "bad_fighter.txt"
-    bad.write_text(good.replace("0.4            beta^3", "0.4            beta^2"), encoding="utf-8")
-    line = next(i for i, t in enumerate(bad.read_text().splitlines(), 1) if "beta^2    " in t and "0.4" in t)
-    for name in ("workflow", "config", "Snakefile"):
-        (tmp_path / name).symlink_to(ROOT / name)
-    cmd = [sys.executable, "-m", "snakemake", "-c1", "results/bad_fighter/aircraft/R1.json", "--config", f"aircraft={bad}"]
-    out = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True)
-    assert out.returncode != 0
-    assert f"{bad}:{line}: symmetry violation" in out.stderr
-    assert not (tmp_path / "results").exists()  # checked before any job ran

@@ -13,6 +13,7 @@ import numpy as np
 import sympy as sp
 
 from . import eom
+from .regime import first_up
 
 
 def jacobian_function(cubic: eom.CubicModel):
@@ -39,11 +40,6 @@ def crossings(f, lo: float, hi: float, n_scan: int = N_SCAN) -> list[dict]:
         if fa < 0 <= fb or fa >= 0 > fb:
             out.append({"alpha0_deg": float(brentq(f, a, b, xtol=1e-10)), "direction": "up" if fa < 0 else "down"})
     return out
-
-
-def first_up(found: list[dict]) -> float | None:
-    """The first crossing from - to + of :func:`crossings` (the onset), or None."""
-    return next((c["alpha0_deg"] for c in found if c["direction"] == "up"), None)
 
 
 def first_crossing(f, lo: float, hi: float, what: str, n_scan: int = N_SCAN) -> float:

@@ -12,12 +12,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from .linear import first_up
-
-__all__ = ["REGIMES", "runs", "longest_run", "classify"]
+__all__ = ["REGIMES", "first_up", "runs", "longest_run", "classify"]
 
 #: Regimes written to summary.json under "regime".
 REGIMES = ("supercritical", "subcritical", "no_onset", "several_onsets", "no_dutch_roll")
+
+
+def first_up(found: list[dict]) -> float | None:
+    """The first crossing from - to + of :func:`wingrock.linear.crossings` (the onset), or None."""
+    return next((c["alpha0_deg"] for c in found if c["direction"] == "up"), None)
 
 
 def runs(flags) -> list[tuple[int, int]]:

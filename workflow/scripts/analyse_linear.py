@@ -2,7 +2,7 @@
 onset (summary part)."""
 import math
 
-from wingrock import aircraft, eom, linear
+from wingrock import aircraft, eom, linear, regime
 from wingrock.files import read_json, write_json
 from wingrock.pipeline import alpha0_grid, log, run_step
 
@@ -20,7 +20,7 @@ def main(sm):
 
     grid = alpha0_grid(sm.params.grid, ac.validity)
     crossings = linear.crossings(real_part, lo, hi)
-    onset = linear.first_up(crossings)
+    onset = regime.first_up(crossings)
     log.info("Re(Dutch roll) changes sign at %s; eigenvalue onset %s deg",
              [f"{c['alpha0_deg']:.4f} ({c['direction']})" for c in crossings] or "no angle", onset)
     scan = {"alpha0_deg": [float(a) for a in grid], "dutch_roll_real": [real_part(a) for a in grid]}

@@ -28,7 +28,7 @@ def main(sm):
         return math.nan if par is None else par["mu"]
 
     mu_crossings = linear.crossings(mu, lo, hi)
-    onset_mu = linear.first_up(mu_crossings)
+    onset_mu = regime.first_up(mu_crossings)
     onset_eig = lin["onset_deg"]["eigenvalue"]
     scan = lin["linear_scan"]
     # no Dutch roll for the theory where the lateral eigenvalues are not oscillatory or omega1^2 <= 0 (same grid)
