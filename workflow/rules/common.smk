@@ -44,6 +44,13 @@ def figures_first(wildcards):
     return 1 if wildcards.reading == R else 0
 
 
+def chain_first(wildcards):
+    """Scheduling priority of continue_branch and analyse_theory, the longest chain of a reading's jobs (about
+    8 s, one after the other): one above :func:`figures_first`, so that the other reading's chain runs while its
+    simulations fill the second core, instead of alone at the end of the build."""
+    return figures_first(wildcards) + 1
+
+
 # One papermill-executed notebook per figure (workflow/rules/notebooks.smk). "inputs" are named inputs of the
 # rule, passed to the notebook as parameters of the same name; "params" are further parameters and "caption"
 # the figure angles its caption states (functions of the wildcards allowed).

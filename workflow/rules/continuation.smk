@@ -16,7 +16,7 @@ rule continue_branch:
         f"{RES}/logs/continue_branch/{{reading}}.log",
     benchmark:
         f"{RES}/benchmarks/continue_branch/{{reading}}.tsv"
-    priority: figures_first
+    priority: chain_first
     script:
         "../scripts/continue_branch.py"
 
@@ -63,6 +63,6 @@ rule analyse_theory:
         f"{RES}/logs/analyse_theory/{{reading}}.log",
     benchmark:
         f"{RES}/benchmarks/analyse_theory/{{reading}}.tsv"
-    priority: figures_first
+    priority: chain_first
     script:
         "../scripts/analyse_theory.py"
