@@ -9,8 +9,8 @@ are moved behind the others (:func:`pytest_collection_modifyitems`) and wait for
 
 * ``pipeline``: the default aircraft, every figure, summary and report (:data:`BUILD_TARGETS`);
 * ``regime_builds``: the test aircraft of tests/data/ with a small configuration (:data:`SMALL`), each drawing
-  the figures of :data:`REGIME_FIGURES`: the supercritical one in the default build's folder after it (whose
-  results must come out untouched), the subcritical one in its own, the stable one after the twin in its;
+  the figures of :data:`REGIME_FIGURES`: the supercritical and then the stable one in the default build's
+  folder after it (whose results must come out of them untouched), the subcritical one in its own;
 * ``supercritical_twin``: a second clean build of the supercritical test aircraft, the same targets and
   configuration in a folder of its own (the determinism test);
 * ``pipeline_idle``: the default build's folder once every build in it has finished (for tests that run
@@ -227,14 +227,14 @@ def _regime_build(folder, name, **kwargs):
 
 
 #: The determinism test's second build: the supercritical test aircraft once more, from nothing, in a folder of
-#: its own. The stable test aircraft is built after it in that folder, so that the two reuse its shared steps.
+#: its own.
 SUPERCRITICAL_TWIN = _regime_build("aircraft_supercritical_fighter_again", "supercritical_fighter",
                                    nice=BACKGROUND_NICE)
+_FIRST = _regime_build("aircraft_supercritical_fighter", "supercritical_fighter", after=PIPELINE)
 REGIME_BUILDS = {
-    "supercritical_fighter": _regime_build("aircraft_supercritical_fighter", "supercritical_fighter", after=PIPELINE),
+    "supercritical_fighter": _FIRST,
     "subcritical_fighter": _regime_build("aircraft_subcritical_fighter", "subcritical_fighter", nice=BACKGROUND_NICE),
-    "stable_fighter": _regime_build("aircraft_stable_fighter", "stable_fighter", after=SUPERCRITICAL_TWIN,
-                                    nice=BACKGROUND_NICE),
+    "stable_fighter": _regime_build("aircraft_stable_fighter", "stable_fighter", after=_FIRST),
 }
 assert set(REGIME_BUILDS) == set(REGIME_AIRCRAFT)
 #: fixture -> the builds it waits for, in the order they are started.
@@ -291,8 +291,9 @@ def pipeline():
 
 @pytest.fixture(scope="session")
 def regime_builds(pipeline):
-    """{test aircraft: its results folder} once each is built with :data:`SMALL`; the first is built in the
-    default build's working directory, whose results must come out of it untouched."""
+    """{test aircraft: its results folder} once each is built with :data:`SMALL`; the supercritical and the
+    stable one are built in the default build's working directory, whose results must come out of them
+    untouched."""
     for build in REGIME_BUILDS.values():
         build.wait()
     first = next(iter(REGIME_BUILDS.values()))
