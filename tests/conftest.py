@@ -1,11 +1,12 @@
 """Shared fixtures: the repository root, the git-ignored output folder, pipeline builds and the paper's aircraft.
 
 Pipeline builds. The default aircraft is built once per session (`pipeline`): the figure tests compare it with
-the baselines, and the other end-to-end tests (a test aircraft, bad inputs) run in the same working directory,
-so that they also check that the default aircraft's results survive them. The builds are Snakemake processes
-(``-c2``) started in the background as soon as collection shows that a selected test needs them
-(:func:`pytest_collection_finish`), so that they run while the unit tests run; the tests that need a build
-are moved behind the others (:func:`pytest_collection_modifyitems`) and wait for it in their fixture:
+the baselines, and the other end-to-end tests (two test aircraft, bad inputs) run in the same working
+directory, so that they also check that the default aircraft's results survive them. The builds are Snakemake
+processes (``-c2``) started in the background as soon as collection shows that a selected test needs them
+(:func:`pytest_itemcollected`, :func:`pytest_collection_finish`), so that they run while the unit tests run;
+the tests that need a build are moved behind the others (:func:`pytest_collection_modifyitems`) and wait for
+it in their fixture:
 
 * ``pipeline``: the default aircraft, every figure, summary and report (:data:`BUILD_TARGETS`);
 * ``regime_builds``: the test aircraft of tests/data/ with a small configuration (:data:`SMALL`), each drawing
@@ -254,15 +255,31 @@ def pytest_collection_modifyitems(session, config, items):
     items.sort(key=_stage)
 
 
-def pytest_collection_finish(session):
-    """Start every build a selected test needs, the default build first."""
-    if session.config.option.collectonly:
-        return
-    needed = {f for item in session.items for f in getattr(item, "fixturenames", ())}
+def _start_builds(fixturenames):
+    """Start every build that one of ``fixturenames`` needs (a build started already is left as it is)."""
     for fixture, builds in BUILDS_OF.items():
-        if fixture in needed:
+        if fixture in fixturenames:
             for build in builds:
                 build.start()
+
+
+#: Options that may still deselect a collected test (-k, -m, --deselect, --lf, --sw, --collect-only).
+DESELECTING_OPTIONS = ("keyword", "markexpr", "deselect", "lf", "stepwise", "collectonly")
+
+
+def pytest_itemcollected(item):
+    """Start the builds a test needs as soon as it is collected, while pytest collects the other modules (about
+    4 s of imports on one core), unless an option may still deselect it: then they wait for the end of
+    collection."""
+    if not any(getattr(item.config.option, name, None) for name in DESELECTING_OPTIONS):
+        _start_builds(getattr(item, "fixturenames", ()))
+
+
+def pytest_collection_finish(session):
+    """Start every build a selected test needs (the default build first) that has not started yet."""
+    if session.config.option.collectonly:
+        return
+    _start_builds({f for item in session.items for f in getattr(item, "fixturenames", ())})
 
 
 def pytest_sessionfinish(session):
