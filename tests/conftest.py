@@ -18,9 +18,9 @@ it in their fixture:
   Snakemake there themselves).
 
 A selection without these fixtures (``pytest tests/test_mts.py``) starts no build. The builds that nothing
-waits for early (the twin, the test aircraft in their own folders) run at lower priority
-(:data:`BACKGROUND_NICE`), so that the default build, the test aircraft after it, the bad inputs there and the
-unit tests get the cores first, and the others take what they leave. Each build is a process group of the
+waits for early (the twin and the subcritical test aircraft, in folders of their own) run at lower priority
+(:data:`BACKGROUND_NICE`), so that the default build, the two test aircraft after it, the bad inputs there and
+the unit tests get the cores first, and the others take what they leave. Each build is a process group of the
 test session, not a session of its own: the kernel's autogroup scheduling shares the CPU equally between
 sessions whatever their nice (the suite took 148 s with the builds in sessions of their own, 134 s without).
 The DOP853 port is compiled into numba's cache while the test modules are imported, before any
@@ -217,8 +217,8 @@ class Build:
         return self.workdir
 
 
-#: Priority (nice) of the builds that run beside the critical path (the default build, then the first test
-#: aircraft in its folder, then the bad inputs there), which the unit tests run beside as well.
+#: Priority (nice) of the builds that run beside the critical path (the default build, then two test aircraft
+#: in its folder, then the bad inputs there), which the unit tests run beside as well.
 BACKGROUND_NICE = 10
 PIPELINE = Build("pipeline", BUILD_TARGETS)
 
@@ -320,7 +320,7 @@ def regime_builds(pipeline):
 
 
 @pytest.fixture(scope="session")
-def supercritical_twin(regime_builds):
+def supercritical_twin():
     """The working directory of the second clean build of the first test aircraft (:data:`SUPERCRITICAL_TWIN`)."""
     return SUPERCRITICAL_TWIN.wait()
 

@@ -32,7 +32,7 @@ from conftest import _link_inputs, snapshot
 from snakemake import cli
 
 BY_ID = {c.id: c for c in CASES}
-#: One corpus case per kind of input, run as a separate snakemake process on the default build.
+#: One corpus case per source of input, run as a separate snakemake process on the default build.
 E2E = ("symmetry_violation", "config_misspelt_nested_key", "cli_case_outside_validity")
 
 

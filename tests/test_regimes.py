@@ -3,9 +3,9 @@
 Each is the paper's aircraft with one term changed (see the file headers): supercritical with its onset moved
 to 32.6 deg, subcritical (p1 > 0), and stable throughout (no onset). They run with a small configuration
 (conftest.SMALL: one reading, 100 s simulations, a coarse alpha0 grid, no sweep, the orders of the theory at 8
-branch points): the supercritical one in the working directory of the session's default build, after it, which
-must come out of it untouched, the others in folders of their own, started in the background at the beginning
-of the session (conftest.py, fixture `regime_builds`). The supercritical one draws all seven figures at its own
+branch points): the supercritical and then the stable one in the working directory of the session's default
+build, after it, whose results must come out of them untouched, the subcritical one in a folder of its own,
+started in the background at the beginning of the session (conftest.py, fixture `regime_builds`). The supercritical one draws all seven figures at its own
 angles, the others the figures whose code their regime changes (conftest.REGIME_FIGURES). A build costs 25 to
 40 s of CPU (the notebook kernels, the AUTO run, the equations of motion): the price of checking a regime end
 to end, and the first test here waits for them.
