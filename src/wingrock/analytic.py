@@ -18,7 +18,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.special import ellipj, ellipk, ellipkinc
 
 @dataclass
 class Steady:
@@ -104,6 +103,10 @@ def amplitude_A3(t, A3_0, par):
 def _cn(u, m):
     """Jacobi cn(u | m) for any m <= 1; a negative parameter (softening, u1 < 0) by the
     reciprocal-modulus transformation cn(u | m) = cd(u sqrt(1-m) | -m/(1-m))."""
+    # scipy.special here and in third_mode: the steps that only need steady_state (analyse_mts, generate_code
+    # through wingrock.predict) skip its import, ~0.2 s
+    from scipy.special import ellipj
+
     m = np.asarray(m, dtype=float)
     if np.all(m >= 0):
         return ellipj(u, m)[1]
@@ -120,6 +123,8 @@ def third_mode(t, C0, Cdot0, par):
     sign of C0'. The cn argument accumulates the amplitude-dependent frequency
     omega2 sqrt(1 + u1 A3^2/omega2^2) as A3 evolves.
     """
+    from scipy.special import ellipk, ellipkinc
+
     w2, u1 = par["omega2"], par["u1"]
     energy = 0.5 * Cdot0**2 + 0.5 * w2**2 * C0**2 + 0.25 * u1 * C0**4
     if u1 < 0 and not (energy < w2**4 / (-4 * u1) and abs(C0) < w2 / math.sqrt(-u1)):

@@ -12,17 +12,13 @@ from __future__ import annotations
 import inspect
 import math
 from functools import cached_property
-from typing import TYPE_CHECKING
 
 import sympy as sp
 
-from . import bifurcation, eom, mts
+from . import analytic, bifurcation, eom, mts
 from .aircraft import Aircraft
 from .linear import Linearisation, first_crossing
 from .parameters import ROOTS, Parameters
-
-if TYPE_CHECKING:
-    from .analytic import Steady
 
 #: Columns of results/<aircraft>/analysis/<reading>/parameters.csv after alpha0_deg.
 COLUMNS = ("mu", "p1", "p2", "p3", "p4", "p5", "nu", "q1", "q2", "q3", "q4", "q5", "omega1", "Omega",
@@ -68,12 +64,8 @@ class Predictor(Parameters):
         hi = self.aircraft.validity["alpha0_max"] if hi_deg is None else hi_deg
         return first_crossing(lambda a: self.parameters(a)["mu"], lo, hi, "mu")
 
-    def steady(self, alpha0_deg: float) -> Steady:
+    def steady(self, alpha0_deg: float) -> analytic.Steady:
         """Eq. 49-50 at alpha0."""
-        # here: generate_code takes the MTS sources from this module without the analytic solution, whose
-        # import of scipy.special costs ~0.2 s
-        from . import analytic
-
         return analytic.steady_state(self.parameters(alpha0_deg))
 
     def p1_lyapunov(self, alpha0_deg: float) -> float:
