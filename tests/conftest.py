@@ -46,6 +46,8 @@ from types import SimpleNamespace
 import pytest
 import yaml
 
+from wingrock.notebooks import figure_outputs
+
 # One BLAS thread in the test process: its linear algebra is small, and a second OpenBLAS thread only spins
 # against the pipeline builds that share the two cores (one run each: 273 s and 519 s of CPU without, 255 s
 # and 482 s with). Snakemake sets the jobs' own (threads: 1). Before any test module imports numpy.
@@ -60,8 +62,7 @@ PIPELINE_INPUTS = ("Snakefile", "workflow", "config", "data", "tests")
 #: and the report.
 DEFAULT = "results/generic_fighter"
 FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig_bifurcation")
-BUILD_TARGETS = [*(f"{DEFAULT}/{d}/{n}.{e}" for n in FIGURES for d, e in
-                   (("figures", "png"), ("figures", "pdf"), ("figures", "csv"), ("notebooks", "ipynb"))),
+BUILD_TARGETS = [*(path for n in FIGURES for path in figure_outputs(n, DEFAULT).values()),
                  f"{DEFAULT}/summary.json", f"{DEFAULT}/report/replication.md"]
 #: Not collected: tests/_output/ holds the pipeline builds, whose working directories link tests/ back (the test
 #: aircraft), so that collecting it would recurse without end on any run after the first.
@@ -89,10 +90,9 @@ def regime_targets(name):
     figures outside :data:`REGIME_FIGURES`."""
     res = f"results/{name}"
     return [f"{res}/summary.json", f"{res}/report/replication.md",
-            *(f"{res}/eom/R1/coefficients.{e}" for e in ("csv", "md")),
-            *(f"{res}/analysis/R1/{n}" for n in ("parameters.csv", "formulas.md")),
-            *(f"{res}/{d}/{n}.{e}" for n in REGIME_FIGURES[name]
-              for d, e in (("figures", "png"), ("figures", "pdf"), ("figures", "csv"), ("notebooks", "ipynb")))]
+            *(f"{res}/eom/{r}/coefficients.{e}" for r in SMALL["readings"] for e in ("csv", "md")),
+            *(f"{res}/analysis/{r}/{n}" for r in SMALL["readings"] for n in ("parameters.csv", "formulas.md")),
+            *(path for n in REGIME_FIGURES[name] for path in figure_outputs(n, res).values())]
 
 
 def _link_inputs(workdir):

@@ -169,11 +169,11 @@ def test_two_clean_builds_are_byte_identical(regime_builds, supercritical_twin):
     every kind of file, at about 30 s of CPU a build against about 90 s for the default aircraft's: the
     default build's figures are checked against their baselines instead (above)."""
     first = regime_builds["supercritical_fighter"].parents[1]
+    kinds = {".png", ".pdf", ".csv", ".json", ".ipynb", ".md"}
     built = sorted(p.relative_to(supercritical_twin) for folder in ("supercritical_fighter", "shared")
                    for p in (supercritical_twin / "results" / folder).rglob("*")
-                   if p.is_file() and p.suffix in (".png", ".pdf", ".csv", ".json", ".ipynb", ".md")
-                   and "benchmarks" not in p.parts and "logs" not in p.parts)
-    assert {p.suffix for p in built} == {".png", ".pdf", ".csv", ".json", ".ipynb", ".md"} and len(built) > 40
+                   if p.is_file() and p.suffix in kinds and "benchmarks" not in p.parts and "logs" not in p.parts)
+    assert {p.suffix for p in built} == kinds and len(built) > 40
     for path in built:
         assert (first / path).read_bytes() == (supercritical_twin / path).read_bytes(), path
     executed = (supercritical_twin / "results" / "supercritical_fighter" / "notebooks" / "fig2.ipynb").read_text()
