@@ -27,7 +27,7 @@ from conftest import BUILD_TARGETS, DEFAULT, FIGURES, run_snakemake
 from matplotlib.testing.compare import compare_images
 
 from wingrock.figures import apply_style, save_figure
-from wingrock.notebooks import NOTEBOOK_DIR, figure_outputs
+from wingrock.notebooks import KERNEL, NOTEBOOK_DIR, execute_notebook, figure_outputs
 
 # Same pinned environment gives RMS 0 (byte-identical PNG); the tolerance only
 # absorbs anti-aliasing/FreeType rounding on another machine. A changed curve,
@@ -150,6 +150,22 @@ def test_save_figure_is_byte_reproducible(output_dir):
     assert pdf_a.read_bytes() == pdf_b.read_bytes()
     assert b"CreationDate" not in pdf_a.read_bytes() and b"ModDate" not in pdf_a.read_bytes()
     assert b"Software" not in png_a.read_bytes()
+
+
+def test_kernel_channels_are_sockets_of_the_job_not_tcp_ports(tmp_path):
+    """A figure job's kernel talks over Unix sockets in a folder of its own, removed afterwards: TCP ports, which
+    jupyter_client picks before the kernel binds them, could be picked by two jobs at once (a kernel of a test
+    build died of "Address already in use")."""
+    spec = {"name": KERNEL, "language": "python", "display_name": "Python 3"}
+    nb = nbformat.v4.new_notebook(metadata={"kernelspec": spec, "language_info": {"name": "python"}})
+    nb.cells = [nbformat.v4.new_code_cell("import json, ipykernel.connect\n"
+                                          "info = json.load(open(ipykernel.connect.get_connection_file()))\n"
+                                          "print(info['transport'], info['ip'])")]
+    nbformat.write(nb, tmp_path / "channels.ipynb")
+    execute_notebook(tmp_path / "channels.ipynb", tmp_path / "executed.ipynb", {}, cwd=tmp_path)
+    transport, ip = nbformat.read(tmp_path / "executed.ipynb", as_version=4).cells[-1].outputs[0]["text"].split()
+    assert transport == "ipc" and Path(ip).parent.name.startswith("wingrock-kernel-")
+    assert not Path(ip).parent.exists()
 
 
 def test_figure_kernels_do_not_import_sympy():

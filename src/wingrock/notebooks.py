@@ -15,6 +15,7 @@ same inputs give byte-identical notebooks.
 """
 
 import logging
+import tempfile
 from pathlib import Path
 
 KERNEL = "python3"
@@ -77,6 +78,7 @@ def execute_notebook(notebook, output, parameters, cwd=".", log=None):
     # imported here: the Snakefile imports this module for the figure rules' paths (~0.3 s at every start-up)
     import nbformat
     import papermill
+    from traitlets.config import Config
 
     output = Path(output)
     output.parent.mkdir(parents=True, exist_ok=True)
@@ -91,19 +93,24 @@ def execute_notebook(notebook, output, parameters, cwd=".", log=None):
         logger.addHandler(handler)
         logger.setLevel(logging.INFO)
     try:
-        papermill.execute_notebook(
-            str(notebook),
-            str(output),
-            parameters=dict(parameters),
-            kernel_name=KERNEL,
-            cwd=str(cwd),
-            progress_bar=False,
-            stdout_file=log_file,
-            stderr_file=log_file,
-            # the cells have written every file when the last one returns: kill the kernel then instead of
-            # asking it to shut down, which costs it ~0.3 s CPU (shutdown and interpreter teardown)
-            shutdown_kernel="immediate",
-        )
+        # The kernel's channels are Unix sockets in a folder of this job's own. Over TCP, jupyter_client picks
+        # free ports and the kernel binds them a moment later, so two jobs starting kernels at once could pick
+        # the same port ("Address already in use", the kernel dies before it replies).
+        with tempfile.TemporaryDirectory(prefix="wingrock-kernel-") as sockets:
+            papermill.execute_notebook(
+                str(notebook),
+                str(output),
+                parameters=dict(parameters),
+                kernel_name=KERNEL,
+                cwd=str(cwd),
+                progress_bar=False,
+                stdout_file=log_file,
+                stderr_file=log_file,
+                # the cells have written every file when the last one returns: kill the kernel then instead of
+                # asking it to shut down, which costs it ~0.3 s CPU (shutdown and interpreter teardown)
+                shutdown_kernel="immediate",
+                config=Config({"KernelManager": {"transport": "ipc", "ip": str(Path(sockets) / "kernel")}}),
+            )
     except Exception as err:
         if log_file is not None:
             log_file.write(f"\n{err}\n")
