@@ -12,6 +12,7 @@ include: "workflow/rules/analysis.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/continuation.smk"
 include: "workflow/rules/summary.smk"
+include: "workflow/rules/study.smk"
 include: "workflow/rules/notebooks.smk"
 
 
@@ -22,6 +23,17 @@ rule all:
         expand(f"{RES}/figures/{{name}}.{{ext}}", name=FIGURE_NOTEBOOKS, ext=("png", "pdf", "csv")),
         expand(f"{RES}/eom/{{reading}}/coefficients.{{ext}}", reading=config["readings"], ext=("csv", "md")),
         expand(f"{RES}/analysis/{{reading}}/{{name}}", reading=config["readings"], name=("parameters.csv", "formulas.md")),
+
+
+rule study:
+    """The parameter studies of the selected reading: sensitivities, stability map, uncertainty; not in `all`."""
+    input:
+        f"{STUDY}/report.md",
+        f"{STUDY}/sensitivity.csv",
+        f"{STUDY}/map.csv",
+        f"{STUDY}/map_grid.csv",
+        f"{STUDY}/samples.csv",
+        expand(f"{RES}/figures/{{name}}.{{ext}}", name=STUDY_FIGURES, ext=("png", "pdf", "csv")),
 
 
 rule benchmarks:

@@ -48,3 +48,29 @@ continuation:
 # compared with the continued branch at this many of its points (each costs ~0.2 s).
 theory:
   branch_points: 40
+# Parameter studies on the parametric model of the selected reading (wingrock.parametric, wingrock.study): the
+# sensitivities of the onset, of p1 and of the fifth-order amplitude to every number of the data file, the
+# stability map over alpha0 and one number P, and the uncertainty study (target `study`, see config/README.md).
+study:
+  # alpha0 (deg) of the amplitude results; auto: the figures' limit-cycle angle.
+  limit_cycle_deg: auto
+  map:
+    # P: a number of the data file (a scalar such as Ixx or V, or a term such as C_l:p[L4]); auto: the number
+    # with the largest onset sensitivity.
+    parameter: auto
+    # P over its value +- half_width (relative; absolute for a number that is zero), in `points` values, and
+    # alpha0 over the validity range in `alpha0_points`; each job evaluates `chunk_points` values of P.
+    half_width: 0.5
+    points: 41
+    alpha0_points: 41
+    chunk_points: 6
+    # Check the onset curve against AUTO's two-parameter continuation of the Hopf point (within 0.01 deg).
+    auto_check: true
+  uncertainty:
+    # Base samples of Saltelli's design on a scrambled Sobol' sequence (a power of two); with D uncertain
+    # numbers the study evaluates samples * (D + 2) variants, `chunk_rows` per job.
+    samples: 1024
+    seed: 20261217
+    chunk_rows: 1024
+    # Uncertainties added to (or replacing) the data file's [uncertainty] section: {name: "10 % normal"}.
+    parameters: {}

@@ -79,8 +79,36 @@ properties:
     properties:
       branch_points: {type: integer, minimum: 2, maximum: 10000}
     required: [branch_points]
+  study:
+    type: object
+    additionalProperties: false
+    properties:
+      limit_cycle_deg: {$ref: "#/$defs/angle_or_auto"}
+      map:
+        type: object
+        additionalProperties: false
+        properties:
+          parameter: {type: string, minLength: 1}
+          half_width: {type: number, exclusiveMinimum: 0, maximum: 10}
+          points: {type: integer, minimum: 3, maximum: 10001}
+          alpha0_points: {type: integer, minimum: 2, maximum: 10001}
+          chunk_points: {type: integer, minimum: 1}
+          auto_check: {type: boolean}
+        required: [parameter, half_width, points, alpha0_points, chunk_points, auto_check]
+      uncertainty:
+        type: object
+        additionalProperties: false
+        properties:
+          samples: {type: integer, minimum: 8, maximum: 1048576}
+          seed: {type: integer, minimum: 0}
+          chunk_rows: {type: integer, minimum: 1}
+          parameters:
+            type: object
+            additionalProperties: {type: string}
+        required: [samples, seed, chunk_rows, parameters]
+    required: [limit_cycle_deg, map, uncertainty]
 required: [aircraft, reading, readings, kinematics, alpha0_grid, figure_angles, cases_deg, simulation, continuation,
-           theory]
+           theory, study]
 $defs:
   angle: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90}
   angle_or_auto:

@@ -73,8 +73,15 @@ CASES = [
     _data("unit_typo", "V = 100 m/s", "V = 100 km/h", "V has the wrong unit (expected 'm/s') ('km/h')"),
     _data("non_numeric_scalar", "\nb = 12 m\n", "\nb = twelve m\n", "b is not a number ('twelve')"),
     _data("unknown_section", "\n[C_n]\n", "\n[C_x]\n",
-          "unknown section (known: aircraft, readings, inertia, geometry, flight, validity, stated, C_l, C_m, C_n) "
-          "([C_x])"),
+          "unknown section (known: aircraft, readings, inertia, geometry, flight, validity, stated, C_l, C_m, C_n, "
+          "uncertainty) ([C_x])"),
+    _data("unknown_uncertain_number", "C_l:p[L3] = 10 % normal", "C_l:q[L3] = 10 % normal",
+          "uncertainty of an unknown number (a scalar such as Ixx, or a term named <moment>:<monomial>[<id>]; did "
+          "you mean C_l:p[L3]?) (C_l:q[L3])"),
+    _data("negative_uncertainty", "C_l:p[L4] = 10 % normal", "C_l:p[L4] = -10 % normal",
+          "uncertainty of C_l:p[L4]: the amount must be a positive finite number, not -10 (-10 % normal)"),
+    _data("unknown_distribution", "C_l:p[L4] = 10 % normal", "C_l:p[L4] = 10 % lognormal",
+          "uncertainty of C_l:p[L4]: the distribution must be normal or uniform, not 'lognormal' (10 % lognormal)"),
     _data("nan_coefficient", "0.4            beta^3", "nan            beta^3", "coefficient is not a finite number ('nan')"),
     _data("inf_coefficient", "0.4            beta^3", "-inf           beta^3", "coefficient is not a finite number ('-inf')"),
     _data("absurd_coefficient", "0.4            beta^3", "4e30           beta^3", "|coefficient| must be below 1000 (4e30)"),

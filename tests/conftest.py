@@ -15,7 +15,10 @@ it in their fixture:
 * ``supercritical_twin``: a second clean build of the supercritical test aircraft, the same targets and
   configuration in a folder of its own (the determinism test);
 * ``pipeline_idle``: the default build's folder once every build in it has finished (for tests that run
-  Snakemake there themselves).
+  Snakemake there themselves);
+* ``study_builds``: the parameter studies of the paper's aircraft with a small configuration (:data:`STUDY_SMALL`),
+  once with the local executor and once through snakemake-executor-plugin-cluster-generic with a submit script
+  that starts every job as a separate local process (tests/cluster/submit.sh), each in a folder of its own.
 
 A selection without these fixtures (``pytest tests/test_mts.py``) starts no build. The builds that nothing
 waits for early (the twin and the subcritical test aircraft, in folders of their own) run at lower priority
@@ -152,9 +155,9 @@ class Build:
     that builds nothing waits for early yield the cores to the default build and the unit tests.
     """
 
-    def __init__(self, name, targets, config_overrides=None, after=None, nice=0):
+    def __init__(self, name, targets, config_overrides=None, after=None, nice=0, extra_args=()):
         self.name, self.targets, self.config_overrides, self.after = name, targets, config_overrides, after
-        self.nice = nice
+        self.nice, self.extra_args = nice, tuple(extra_args)
         self.workdir = after.workdir if after else OUTPUT_DIR / name
         self.before = None
         self._thread, self._popen, self._proc, self._cmd, self._error = None, None, None, None, None
@@ -182,7 +185,7 @@ class Build:
             else:
                 shutil.rmtree(self.workdir, ignore_errors=True)
             _link_inputs(self.workdir)
-            self._cmd = _snakemake_command(self.workdir, self.targets, self.config_overrides)
+            self._cmd = _snakemake_command(self.workdir, self.targets, self.config_overrides, self.extra_args)
             with self._lock:
                 if self._stopped:
                     self._error = "stopped at the end of the session"
@@ -216,6 +219,11 @@ class Build:
             pytest.fail(f"build {self.name}: {self._error}" if self._error else _failure(self._proc, self._cmd))
         return self.workdir
 
+    @property
+    def output(self):
+        """What Snakemake printed (stdout and stderr) once the build has finished."""
+        return self._proc.stdout + self._proc.stderr
+
 
 #: Priority (nice) of the builds that run beside the critical path (the default build, then two test aircraft
 #: in its folder, then the bad inputs there), which the unit tests run beside as well.
@@ -238,11 +246,24 @@ REGIME_BUILDS = {
     "stable_fighter": _regime_build("aircraft_stable_fighter", "stable_fighter", after=_FIRST),
 }
 assert set(REGIME_BUILDS) == set(REGIME_AIRCRAFT)
+#: The small configuration of the study builds: the paper's aircraft, reading R1, its limit-cycle angle given (so
+#: that the studies need none of the default build's jobs), a map of 5 x 4 points in 3 jobs and 16 samples of
+#: the data file's five uncertain numbers (112 variants) in 3 jobs.
+STUDY_SMALL = {"readings": ["R1"], "reading": "R1",
+               "study": {"limit_cycle_deg": 31.0, "map": {"points": 5, "alpha0_points": 4, "chunk_points": 2},
+                         "uncertainty": {"samples": 16, "chunk_rows": 40}}}
+#: The cluster-generic executor with the fake submit script, two jobs at a time (a remote executor needs
+#: --jobs; -c2 stays the cores of each job), status checks every second instead of every 10 s.
+CLUSTER_ARGS = ("--jobs", "2", "--executor", "cluster-generic", "--cluster-generic-submit-cmd",
+                str(REPO_ROOT / "tests" / "cluster" / "submit.sh"), "--seconds-between-status-checks", "1")
+STUDY_BUILDS = {"local": Build("study_local", ["study"], STUDY_SMALL, nice=BACKGROUND_NICE),
+                "cluster": Build("study_cluster", ["study"], STUDY_SMALL, nice=BACKGROUND_NICE, extra_args=CLUSTER_ARGS)}
 #: fixture -> the builds it waits for, in the order they are started.
 BUILDS_OF = {"pipeline": [PIPELINE], "regime_builds": [PIPELINE, *REGIME_BUILDS.values()],
-             "supercritical_twin": [SUPERCRITICAL_TWIN], "pipeline_idle": [PIPELINE]}
+             "supercritical_twin": [SUPERCRITICAL_TWIN], "pipeline_idle": [PIPELINE],
+             "study_builds": list(STUDY_BUILDS.values())}
 #: fixture -> place in the run order (0: tests without a build; the others after them in this order).
-STAGE = {"pipeline": 1, "pipeline_idle": 2, "regime_builds": 3, "supercritical_twin": 4}
+STAGE = {"pipeline": 1, "pipeline_idle": 2, "regime_builds": 3, "supercritical_twin": 4, "study_builds": 5}
 
 
 def _stage(item):
@@ -284,7 +305,7 @@ def pytest_collection_finish(session):
 
 def pytest_sessionfinish(session):
     """A build nobody waited for (a failure with -x, an interrupt) is stopped, not left running."""
-    for build in (PIPELINE, *REGIME_BUILDS.values(), SUPERCRITICAL_TWIN):
+    for build in (PIPELINE, *REGIME_BUILDS.values(), SUPERCRITICAL_TWIN, *STUDY_BUILDS.values()):
         build.stop()
 
 
@@ -323,6 +344,14 @@ def regime_builds(pipeline):
 def supercritical_twin():
     """The working directory of the second clean build of the first test aircraft (:data:`SUPERCRITICAL_TWIN`)."""
     return SUPERCRITICAL_TWIN.wait()
+
+
+@pytest.fixture(scope="session")
+def study_builds():
+    """{"local": working directory, "cluster": working directory} of the two study builds
+    (:data:`STUDY_BUILDS`), and the cluster build's Snakemake output under "cluster_output"."""
+    out = {name: build.wait() for name, build in STUDY_BUILDS.items()}
+    return {**out, "cluster_output": STUDY_BUILDS["cluster"].output}
 
 
 @pytest.fixture(scope="session")

@@ -123,9 +123,11 @@ def test_text_an_editor_may_produce_parses_the_same(tmp_path, variant):
 
 
 def _content(ac):
-    """What a parse yields, less where it was read from (the file name; term lines move with comments)."""
+    """What a parse yields, less where it was read from (the file name; term and uncertainty lines move with
+    comments)."""
     out = {**ac.to_dict(), "source": None}
     out["moments"] = {m: [{**t, "line": None} for t in terms] for m, terms in out["moments"].items()}
+    out["uncertainty"] = {n: {**u, "line": None} for n, u in out["uncertainty"].items()}
     return out
 
 
@@ -142,3 +144,33 @@ def test_a_file_of_comments_only_says_so(tmp_path):
     path.write_text(TEXT[:TEXT.index("[aircraft]")], encoding="utf-8")
     with pytest.raises(aircraft.AircraftDataError, match="the file has only comments, no data"):
         aircraft.parse(path)
+
+
+def test_declared_uncertainties_belong_to_the_readings_that_have_the_number():
+    # the worked example declares 10 % on the five roll-damping terms of C_l in R1; R2 reads four of them as
+    # betadot terms (L4, L5), so only C_l:p[L3] is uncertain there
+    r1, r2 = (aircraft.parse(DATA, r) for r in ("R1", "R2"))
+    assert sorted(r1.uncertainty) == sorted(["C_l:p[L3]", "C_l:p[L4]", "C_l:a0*p[L5]", "C_l:a0^2*p[L5]",
+                                             "C_l:a0^3*p[L5]"])
+    assert list(r2.uncertainty) == ["C_l:p[L3]"]
+    assert {k: v for k, v in r1.uncertainty["C_l:p[L4]"].items() if k != "line"} == {
+        "kind": "relative", "amount": 0.1, "distribution": "normal"}
+    assert set(r1.uncertainty) <= set(r1.numbers())
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("10 % normal", {"kind": "relative", "amount": 0.1, "distribution": "normal"}),
+    ("0.02 uniform", {"kind": "absolute", "amount": 0.02, "distribution": "uniform"}),
+])
+def test_an_uncertainty_is_relative_with_a_percent_sign_and_absolute_without(text, expected):
+    assert aircraft.parse_uncertainty(text) == expected
+
+
+def test_every_number_has_one_name_and_garbled_terms_keep_theirs_across_readings():
+    r1, r2 = (aircraft.parse(DATA, r) for r in ("R1", "R2"))
+    for ac in (r1, r2):
+        names = list(ac.numbers())
+        assert len(names) == len(set(names)) == len(aircraft.MODEL_SCALARS) + sum(map(len, ac.moments.values()))
+    # the two roll-damping terms of one monomial (L3, L4) are told apart by their reading ids
+    assert r1.numbers()["C_l:p[L3]"] == -0.18 and r1.numbers()["C_l:p[L4]"] == -0.22
+    assert r2.numbers()["C_l:p[L3]"] == -0.18 and "C_l:p[L4]" not in r2.numbers()

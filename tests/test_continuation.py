@@ -8,8 +8,12 @@ import numpy as np
 import pytest
 import sympy as sp
 from scipy.integrate import solve_ivp
+from scipy.interpolate import CubicSpline
+from scipy.optimize import brentq
 
+from wingrock import aircraft, eom
 from wingrock import continuation as C
+from wingrock.linear import dutch_roll
 from wingrock.files import write_table
 
 C0 = 0.5  # radians: Hopf point of the test systems (28.6479 deg)
@@ -260,3 +264,127 @@ def test_no_hopf_in_range_raises():
 def test_timeout_raises():
     with pytest.raises(C.AutoTimeoutError, match="did not finish"):
         C.hopf_continuation(*hopf_normal_form(-1), ALPHA_RANGE, timeout=1e-4)
+
+
+# -- two-parameter continuation of the Hopf point (hopf_curve) -------------------------
+
+
+def hopf_normal_form_2(sign=-1):
+    """x' = mu x - w y + sign x r^2, y' = w x + mu y + sign y r^2 with mu = alpha0 - C0 - P/2, w = 1 + P:
+    Hopf curve alpha0* = C0 + P/2, period 2 pi / (1 + P)."""
+    x, y, a, k = sp.symbols("x y alpha0 k")
+    mu, w = a - C0 - k / 2, 1 + k
+    r2 = x**2 + y**2
+    return [x, y], [mu * x - w * y + sign * x * r2, w * x + mu * y + sign * y * r2], a, k
+
+
+def test_ode_text_extra_parameters(tmp_path):
+    """Extra parameters become p1, p2, ... with their values; one parameter writes the same file as before."""
+    import xpplab
+
+    x, y, a, k = sp.symbols("x y alpha0 k")
+    text = C.xpp_ode_text([x, y], [a * x - k * y, k**2 * x], a, parameter_value=0.5, extra_parameters={k: 0.25})
+    assert "par p0=0.5\npar p1=0.25\n" in text and "# parameter: p1=k" in text
+    assert C.xpp_ode_text([x], [a * x], a) == C.xpp_ode_text([x], [a * x], a, extra_parameters={})
+    path = tmp_path / "two.ode"
+    path.write_text(text)
+    with xpplab.Model(path) as m:
+        assert list(m.rhs([1.0, 2.0])) == [0.5 - 0.5, 0.0625]
+        m.set(p0=2.0, p1=-3.0)
+        assert list(m.rhs([1.0, 2.0])) == [2.0 + 6.0, 9.0]
+    with pytest.raises(ValueError, match="distinct"):
+        C.xpp_ode_text([x], [a * x], a, extra_parameters={x: 1.0})
+
+
+def test_hopf_curve_normal_form_closed_form():
+    states, rhs, a, k = hopf_normal_form_2()
+    c = C.hopf_curve(states, rhs, a, k, ALPHA_RANGE, 0.1, (-0.2, 0.3))
+    assert c.parameter == "k" and c.second_value == 0.1
+    assert c.hopf.alpha0 == pytest.approx(C0 + 0.05, abs=1e-7)
+    assert np.all(np.diff(c.second) > 0) and len(c.second) > 10
+    assert c.second[0] < -0.2 + 0.05 and c.second[-1] > 0.3 - 0.05          # both ways, up to dsmax from the ends
+    assert -0.2 <= c.second.min() and c.second.max() <= 0.3
+    np.testing.assert_allclose(c.alpha0, C0 + c.second / 2, atol=1e-8)
+    np.testing.assert_allclose(c.alpha0_deg, np.degrees(c.alpha0))
+    np.testing.assert_allclose(c.period, 2 * np.pi / (1 + c.second), rtol=1e-8)
+    np.testing.assert_allclose(c.frequency, 1 + c.second, rtol=1e-8)
+    np.testing.assert_allclose(c.state, 0.0, atol=1e-12)
+
+
+def test_hopf_curve_errors():
+    states, rhs, a, k = hopf_normal_form_2()
+    with pytest.raises(ValueError, match="outside second_range"):
+        C.hopf_curve(states, rhs, a, k, ALPHA_RANGE, 0.5, (-0.2, 0.3))
+    with pytest.raises(C.NoHopfError, match="no Hopf"):
+        C.hopf_curve(states, rhs, a, k, (20.0, 25.0), 0.1, (-0.2, 0.3))
+    with pytest.warns(RuntimeWarning, match="stops at k = "):
+        C.hopf_curve(states, rhs, a, k, ALPHA_RANGE, 0.1, (-0.2, 0.3), nmax=3)
+    with pytest.raises(C.AutoTimeoutError, match="did not finish"):
+        C.hopf_curve(states, rhs, a, k, ALPHA_RANGE, 0.1, (-0.2, 0.3), timeout=1e-4)
+
+
+# -- the paper's aircraft: onset curve alpha0*(C_l:p[L4]) against the linearisation ----------
+
+ROLL_DAMPING = "C_l:p[L4]"          # the -0.22 p term of C_l (reading R1)
+LATERAL = [0, 1, 3, 5]              # beta, phi, p, r in eom.Y
+
+
+@pytest.fixture(scope="module")
+def fighter():
+    ac = aircraft.parse(os.path.join(os.path.dirname(__file__), "..", "data", "generic_fighter.txt"))  # R1
+    P = sp.Symbol("P")
+    f = eom.full_model(ac, {ROLL_DAMPING: P})
+    curve = C.hopf_curve(eom.Y, eom.as_floats(f), eom.a0, P, (20.0, 40.0), -0.22, (-0.30, -0.14),
+                         names=[str(s) for s in eom.Y])
+    J = sp.lambdify([eom.a0, P], f.jacobian(eom.Y).xreplace({s: 0 for s in eom.Y}), "numpy", docstring_limit=0)
+    return ac, f, P, curve, J
+
+
+def dutch_roll_real_root(J, P, guess_deg, half_width=0.5):
+    """alpha0 (deg) where Re(Dutch roll) of the linearisation at y = 0 is zero, near guess_deg; and the
+    Dutch-roll frequency there."""
+    def lam(a_deg):
+        Jn = np.asarray(J(math.radians(a_deg), P), float)
+        return dutch_roll(np.linalg.eigvals(Jn[np.ix_(LATERAL, LATERAL)]))
+
+    root = brentq(lambda a: lam(a).real, guess_deg - half_width, guess_deg + half_width, xtol=1e-12)
+    return root, lam(root).imag
+
+
+def test_full_model_symbols_substitute_back(fighter):
+    """With the number put back, the model with a symbol is the model of the data file, exactly."""
+    ac, f, P, _, _ = fighter
+    assert f.free_symbols - set(eom.Y) == {eom.a0, P}
+    assert f.xreplace({P: sp.Rational("-0.22")}) == eom.full_model(ac)
+    with pytest.raises(KeyError, match="C_l:nope"):
+        eom.full_model(ac, {"C_l:nope": P})
+
+
+def test_fighter_hopf_curve_against_linearisation(fighter):
+    """At every AUTO point (P, alpha0*), Re(Dutch roll) of the linearisation vanishes at alpha0* (brentq
+    root within 1e-6 deg; 2e-8 deg when written) and Im(Dutch roll) = 2 pi / period."""
+    _, _, _, c, J = fighter
+    assert len(c.second) > 20 and np.all(np.diff(c.second) > 0)
+    assert c.second[0] < -0.29 and c.second[-1] > -0.15
+    roots, omegas = np.array([dutch_roll_real_root(J, s, a) for s, a in zip(c.second, c.alpha0_deg)]).T
+    assert np.abs(roots - c.alpha0_deg).max() < 1e-6
+    np.testing.assert_allclose(omegas, c.frequency, rtol=1e-6)
+    # more roll damping (P more negative) delays the onset
+    assert np.all(np.diff(c.alpha0_deg) < 0)
+
+
+def test_fighter_hopf_curve_through_nominal_hopf_point(fighter):
+    """The curve passes through the one-parameter Hopf point at the nominal P = -0.22: AUTO's start point is
+    the onset of the data file's model, and the two-parameter points on both sides interpolate to it."""
+    ac, _, _, c, _ = fighter
+    assert c.second_value == -0.22 and c.hopf.stable_before
+    k = np.flatnonzero(c.second == -0.22)
+    # AUTO restarts from its stored copy of the Hopf point (about 10 digits)
+    assert len(k) == 1 and c.alpha0_deg[k[0]] == pytest.approx(c.hopf.alpha0_deg, abs=1e-7)
+    J0 = sp.lambdify(eom.a0, eom.full_model(ac).jacobian(eom.Y).xreplace({s: 0 for s in eom.Y}), "numpy",
+                     docstring_limit=0)   # the model without symbols
+    onset = dutch_roll_real_root(lambda a, _: J0(a), None, c.hopf.alpha0_deg)[0]
+    assert c.hopf.alpha0_deg == pytest.approx(onset, abs=1e-6)
+    others = np.arange(len(c.second)) != k[0]
+    spline = CubicSpline(c.second[others], c.alpha0_deg[others])
+    assert float(spline(-0.22)) == pytest.approx(c.hopf.alpha0_deg, abs=1e-6)

@@ -1,5 +1,7 @@
 """Tests of wingrock.normal_form against closed forms and an independent simulation."""
 
+import itertools
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -148,3 +150,113 @@ def test_refusals():
         oscillator([-x + x * y, -4.7 * y + 0.1 * w], states=(x, y, v, w))
     with pytest.raises(nf.ReductionError, match="not an equilibrium"):
         oscillator([1 - x])
+
+
+# --- exact derivatives (hopf_normal_form_tangent) against central finite differences ----------------
+# Central differences with the step H along directions of the size of the coefficients err by about
+# H^2 |f'''| / 6 ~ 1e-10 (truncation) plus eps |f| / H ~ 1e-11 (rounding) times the conditioning of
+# the reduction; a relative tolerance of FD_RTOL = 1e-6 leaves that margin and still catches any
+# missing term of the tangent (those are O(1) relative).
+H, FD_RTOL = 1e-5, 1e-6
+
+
+def random_field(seed=3, sigma=0.02):
+    """4 states: an oscillator (omega 1, growth sigma) coupled to a damped mode (omega 1.7, zeta 0.1),
+    random terms of degrees 2..5 in every equation, and x^2 v damping in v' for a stable cycle."""
+    rng = np.random.default_rng(seed)
+    exps = sorted(e for d in range(1, 6) for e in itertools.product(range(d + 1), repeat=4) if sum(e) == d)
+    E = np.array(exps)
+    C = np.where(E.sum(axis=1)[:, None] >= 2, 0.2 * rng.normal(size=(len(E), 4)), 0.0)
+    A = np.array([[0, 1, 0, 0], [-1, 2 * sigma, 0.2, 0.1], [0, 0, 0, 1], [0.3, -0.1, -1.7**2, -2 * 0.1 * 1.7]])
+    for r, e in enumerate(exps):
+        if sum(e) == 1:
+            C[r] = A[:, e.index(1)]
+    C[exps.index((2, 1, 0, 0)), 1] -= 1.0
+    return nf.PolynomialField(E, C)
+
+
+def tangent_errors(field, dC, **kw):
+    """Relative differences (largest over the directions) between the tangent and central differences
+    of every output; also returns the normal form and its tangent."""
+    base, tan = nf.hopf_normal_form_tangent(field, dC, **kw)
+    A = base.steady_amplitude()
+    dA = tan.dsteady_amplitude(base)
+    # the discrete maximum over the phase samples is piecewise smooth (a neighbouring sample can take
+    # over within +-H): difference the piece of the base point, at the samples of its extremes
+    x = base.orbit(A)
+    states, top, bottom = np.arange(len(x)), x.argmax(axis=1), x.argmin(axis=1)
+
+    def extremes(orbit):
+        return (orbit[states, top] - orbit[states, bottom]) / 2
+
+    assert extremes(x) == pytest.approx(base.half_peak_to_peak(A), rel=1e-15)
+    exact = {"eigenvalue": tan.deigenvalue, "c": tan.dc, "scale": tan.dscale, "W": tan.dW,
+             "radial": tan.dradial, "angular": tan.dangular, "steady_amplitude": dA,
+             "harmonics": tan.dharmonics(base, A, 0.0), "half_peak_to_peak": tan.dhalf_peak_to_peak(base, A, dA)}
+    outputs = {"eigenvalue": lambda r: r.eigenvalue, "c": lambda r: np.array(r.c), "scale": lambda r: r.scale,
+               "W": lambda r: r.W, "radial": lambda r: r.radial, "angular": lambda r: r.angular,
+               "steady_amplitude": lambda r: r.steady_amplitude(), "harmonics": lambda r: r.harmonics(A),
+               "half_peak_to_peak": lambda r: extremes(r.orbit(r.steady_amplitude()))}
+    errors = dict.fromkeys(outputs, 0.0)
+    for t in range(len(dC)):
+        plus, minus = (nf.hopf_normal_form(nf.PolynomialField(field.exponents, field.coefficients + s * H * dC[t]), **kw)
+                       for s in (1, -1))
+        for key, out in outputs.items():
+            fd = (np.asarray(out(plus)) - np.asarray(out(minus))) / (2 * H)
+            errors[key] = max(errors[key], np.max(np.abs(exact[key][t] - fd)) / np.max(np.abs(fd)))
+    return errors, base, tan
+
+
+def test_tangent_of_a_random_system_with_a_damped_mode_matches_finite_differences():
+    field = random_field()
+    linear = field.exponents.sum(axis=1) >= 1
+    # every coefficient of degree >= 1 moves, by amounts of the size of the nonlinear ones
+    dC = 0.2 * np.random.default_rng(4).normal(size=(4, *field.coefficients.shape)) * linear[:, None]
+    errors, base, tan = tangent_errors(field, dC, order=5)
+    assert base.mu > 0 and base.p1 < 0 and base.steady_amplitude() is not None
+    assert max(errors.values()) < FD_RTOL, errors
+    # the tangent is taken at the very normal form hopf_normal_form returns
+    plain = nf.hopf_normal_form(field, order=5)
+    assert plain.c == base.c and np.array_equal(plain.W, base.W)
+    # and keeps its normalisation: |q| = 1, q_index real, so Re(q^H dq) = 0 and Im dq_index = 0
+    q, dq = base.W[:, 1], tan.dW[:, :, 1]
+    assert np.abs((dq @ np.conj(q)).real).max() < 1e-13 and np.abs(dq[:, 0].imag).max() < 1e-13
+    assert tan.dp1 == pytest.approx(tan.dradial[:, 0]) and tan.dmu == pytest.approx(2 * tan.deigenvalue.real)
+
+
+@pytest.fixture(scope="module")
+def aircraft_order5():
+    from wingrock import aircraft, eom, theory
+    model = theory.AircraftNormalForm(aircraft.parse("data/generic_fighter.txt"), order=5)
+    nf31 = model.normal_form(31.0)
+    return model, {"order": 5, "index": eom.Y.index(eom.beta), "omega_guess": nf31.omega}
+
+
+def test_tangent_of_the_aircraft_field_matches_finite_differences(aircraft_order5):
+    model, kw = aircraft_order5
+    field = model.field(31.0)
+    C = field.coefficients
+    rng = np.random.default_rng(5)
+    # relative random perturbations of the coefficient matrix, and the direction of alpha0 (per degree)
+    dalpha = (model.field(31.001).coefficients - model.field(30.999).coefficients) / 0.002
+    dC = np.concatenate([C[None] * rng.normal(size=(3, *C.shape)), dalpha[None]])
+    errors, base, _ = tangent_errors(field, dC, **kw)
+    assert base.steady_amplitude() is not None
+    assert max(errors.values()) < FD_RTOL, errors
+
+
+def test_tangent_refusals():
+    field = random_field()
+    with pytest.raises(ValueError, match="shape"):
+        nf.hopf_normal_form_tangent(field, field.coefficients)
+    dC = np.zeros((1, *field.coefficients.shape))
+    base, tan = nf.hopf_normal_form_tangent(field, dC)
+    assert not np.any(tan.dW) and not np.any(tan.deigenvalue)
+    with pytest.raises(ValueError, match="not the normal form"):
+        tan.dsteady_amplitude(nf.hopf_normal_form(field, order=3))
+    constant = nf.PolynomialField(np.vstack([np.zeros((1, 4), int), field.exponents]),
+                                  np.vstack([np.zeros((1, 4)), field.coefficients]))
+    dC = np.zeros((1, *constant.coefficients.shape))
+    dC[0, 0, 1] = 1.0
+    with pytest.raises(nf.ReductionError, match="constant terms"):
+        nf.hopf_normal_form_tangent(constant, dC)

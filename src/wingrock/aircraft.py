@@ -15,6 +15,7 @@ the accepted values are stated.
 
 from __future__ import annotations
 
+import difflib
 import json
 import math
 import os
@@ -26,7 +27,8 @@ from pathlib import Path
 from .errors import InputError
 
 __all__ = ["SYMBOLS", "LATERAL", "MOMENT_PARITY", "SCALARS", "STATED", "RANGES", "MAX_COEFFICIENT",
-           "END_MARKER", "AircraftDataError", "Term", "Aircraft", "parse", "load"]
+           "END_MARKER", "MODEL_SCALARS", "UNCERTAINTY", "DISTRIBUTIONS", "AircraftDataError", "Term", "Aircraft",
+           "UNCERTAINTY_SIGMAS", "parse_uncertainty", "plausible_range", "parse", "load"]
 
 #: Symbols a monomial may use (the rates are non-dimensional: p b/2V, q c/2V, ...).
 SYMBOLS = ("a0", "alpha", "alphadot", "beta", "betadot", "p", "q", "r")
@@ -66,6 +68,11 @@ RANGES = {
     **{name: (0.0, 90.0) for name in ("alpha0_min", "alpha0_max", *_STATED_ANGLES)},
     **{name: (-1.5, 1.5) for name in _INITIAL},
 }
+#: The scalar numbers of a data file that enter the equations of motion, in the order of
+#: :meth:`Aircraft.numbers` (the validity range and the [stated] results do not).
+MODEL_SCALARS = ("Ixx", "Iyy", "Izz", "Ixz", "b", "c", "S", "rho", "V", "g")
+#: How many standard deviations of a normal uncertainty must stay inside the plausible range.
+UNCERTAINTY_SIGMAS = 4.0
 #: Largest accepted |coefficient| of a moment term (the Appendix's largest is 8.02): a larger one is
 #: a typo, and would overflow the simulation instead of failing here with its line.
 MAX_COEFFICIENT = 1e3
@@ -73,6 +80,10 @@ MAX_COEFFICIENT = 1e3
 END_MARKER = "[end]"
 
 _TEXT_SECTIONS = ("aircraft", "readings")
+#: The optional section of declared uncertainties (parameter studies): ``name = <amount> % normal|uniform``.
+UNCERTAINTY = "uncertainty"
+#: The distributions an uncertainty may have.
+DISTRIBUTIONS = ("normal", "uniform")
 _FACTOR = re.compile(r"^([A-Za-z_][A-Za-z_0-9]*)(?:\^(.+))?$")
 
 
@@ -116,6 +127,8 @@ class Aircraft:
     validity: dict[str, float]
     stated: dict[str, float] = field(default_factory=dict)
     moments: dict[str, list[Term]] = field(default_factory=dict)
+    #: Declared uncertainties of this reading's numbers ({name: parse_uncertainty(...) | {"line": n}}).
+    uncertainty: dict[str, dict] = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         out = {k: getattr(self, k) for k in _DATA_FIELDS}
@@ -123,13 +136,44 @@ class Aircraft:
             m: [{"coefficient": t.coefficient, "monomial": t.monomial, "powers": t.powers,
                  "id": t.id, "raw": t.raw, "line": t.line} for t in terms]
             for m, terms in self.moments.items()}
+        out["uncertainty"] = self.uncertainty
         return out
 
     @classmethod
     def from_dict(cls, d: dict) -> "Aircraft":
         moments = {m: [Term(t["coefficient"], dict(t["powers"]), t["monomial"], t["id"], t["raw"],
                             t["line"]) for t in terms] for m, terms in d["moments"].items()}
-        return cls(**{k: d.get(k, {}) if k == "stated" else d[k] for k in _DATA_FIELDS}, moments=moments)
+        return cls(**{k: d.get(k, {}) if k == "stated" else d[k] for k in _DATA_FIELDS}, moments=moments,
+                   uncertainty=d.get("uncertainty", {}))
+
+    def scalar(self, name: str) -> float:
+        """The value of a scalar of :data:`MODEL_SCALARS` (``"Ixx"``, ``"b"``, ``"rho"``, ...)."""
+        for group in (self.inertia, self.geometry, self.flight):
+            if name in group:
+                return group[name]
+        raise KeyError(name)
+
+    def term_names(self) -> dict[str, list[str]]:
+        """{moment: [name of each term, in file order]}: ``C_n:alpha*r`` for a clean term, ``C_l:p[L4]`` for
+        a garbled one (its reading id, so that a line has the same name in every reading it belongs to), and
+        ``C_l:p@57`` (its line) where a moment has the same name twice."""
+        return _term_names(self.moments)
+
+    def numbers(self) -> dict[str, float]:
+        """Every number of the data file that enters the equations of motion, by name: the scalars of
+        :data:`MODEL_SCALARS`, then each moment term's coefficient under its :meth:`term_names` name."""
+        out = {name: float(self.scalar(name)) for name in MODEL_SCALARS}
+        for moment, names in self.term_names().items():
+            out.update({n: float(t.coefficient) for n, t in zip(names, self.moments[moment])})
+        return out
+
+    def uncertainties(self, overrides: dict[str, str] | None = None) -> dict[str, dict]:
+        """The declared uncertainties of this reading: the data file's [uncertainty] entries (without their
+        line), with ``overrides`` ({name: "10 % normal"}, e.g. from the configuration) added or replacing."""
+        out = {n: {k: v for k, v in u.items() if k != "line"} for n, u in self.uncertainty.items()}
+        for name, text in (overrides or {}).items():
+            out[name] = parse_uncertainty(text)
+        return out
 
     def moment_expr(self, moment: str, symbols: dict | None = None):
         """The polynomial ``moment`` (C_l, C_m or C_n) as an exact sympy expression.
@@ -142,6 +186,44 @@ class Aircraft:
         syms = symbols or {s: sp.Symbol(s) for s in SYMBOLS}
         return sp.Add(*[sp.Rational(repr(t.coefficient)) * sp.Mul(*[syms[s] ** k for s, k in t.powers.items()])
                         for t in self.moments[moment]])
+
+
+def parse_uncertainty(text: str) -> dict:
+    """``"10 % normal"`` (relative to the number's value) or ``"0.02 uniform"`` (absolute, in its unit) ->
+    ``{"kind": "relative" | "absolute", "amount": 0.1 | 0.02, "distribution": "normal" | "uniform"}``: the
+    standard deviation of a normal, the half-width of a uniform. Raises ValueError saying what is wrong."""
+    words = str(text).split()
+    if len(words) == 3 and words[1] == "%":
+        kind, amount, dist = "relative", words[0], words[2]
+    elif len(words) == 2:
+        kind, amount, dist = "absolute", words[0], words[1]
+    else:
+        raise ValueError("an uncertainty is '<amount> % normal|uniform' (relative) or '<amount> normal|uniform' "
+                         "(absolute)")
+    try:
+        value = float(amount)
+    except ValueError:
+        raise ValueError(f"the amount {amount!r} is not a number") from None
+    if not math.isfinite(value) or value <= 0:
+        raise ValueError(f"the amount must be a positive finite number, not {amount}")
+    if dist not in DISTRIBUTIONS:
+        raise ValueError(f"the distribution must be {' or '.join(DISTRIBUTIONS)}, not {dist!r}")
+    return {"kind": kind, "amount": value / 100 if kind == "relative" else value, "distribution": dist}
+
+
+def plausible_range(name: str) -> tuple[float, float]:
+    """The open interval a number of :meth:`Aircraft.numbers` must lie in: :data:`RANGES` for a scalar,
+    +-:data:`MAX_COEFFICIENT` for a term coefficient."""
+    return RANGES.get(name, (-MAX_COEFFICIENT, MAX_COEFFICIENT))
+
+
+def _term_names(moments: dict[str, list[Term]]) -> dict[str, list[str]]:
+    out = {}
+    for moment, terms in moments.items():
+        names = [f"{moment}:{t.monomial}" + ("" if t.id == "-" else f"[{t.id}]") for t in terms]
+        out[moment] = [n if names.count(n) == 1 else f"{moment}:{t.monomial}@{t.line}"
+                       for n, t in zip(names, terms)]
+    return out
 
 
 def _number(text, path, line, what):
@@ -250,6 +332,7 @@ def parse(path: str | os.PathLike, reading: str | None = None) -> Aircraft:
     scalars: dict[str, dict[str, float]] = {s: {} for s in _FIELDS}
     seen_at: dict[str, int] = {}  # "section.name" -> line
     terms: dict[str, list[tuple[Term, str]]] = {m: [] for m in MOMENT_PARITY}
+    declared_uncertainty: dict[str, dict] = {}
     section = end = None
     for n, full in enumerate(lines, start=1):
         body = _strip_comment(full).strip()
@@ -263,13 +346,25 @@ def parse(path: str | os.PathLike, reading: str | None = None) -> Aircraft:
             if not body.endswith("]"):
                 raise AircraftDataError(path, n, "malformed section header", repr(body))
             section = body[1:-1].strip()
-            if section not in texts and section not in scalars and section not in terms:
-                known = ", ".join((*_TEXT_SECTIONS, *_FIELDS, *MOMENT_PARITY))
+            if section not in texts and section not in scalars and section not in terms and section != UNCERTAINTY:
+                known = ", ".join((*_TEXT_SECTIONS, *_FIELDS, *MOMENT_PARITY, UNCERTAINTY))
                 raise AircraftDataError(path, n, f"unknown section (known: {known})", f"[{section}]")
         elif section is None:
             raise AircraftDataError(path, n, "line outside any [section]", repr(body))
         elif section in terms:
             terms[section].append(_term(section, body, path, n))
+        elif section == UNCERTAINTY:
+            name, _, value = body.partition("=")
+            name = name.strip()
+            if not name or not value.strip():
+                raise AircraftDataError(path, n, "expected 'name = <amount> % normal|uniform'", repr(body))
+            if name in declared_uncertainty:
+                raise AircraftDataError(path, n, f"{name!r} given twice (first on line "
+                                                 f"{declared_uncertainty[name]['line']})", repr(body))
+            try:
+                declared_uncertainty[name] = {**parse_uncertainty(value), "line": n}
+            except ValueError as err:
+                raise AircraftDataError(path, n, f"uncertainty of {name}: {err}", value.strip()) from None
         else:
             if section in texts:
                 name, _, value = body.partition("=")
@@ -314,6 +409,18 @@ def parse(path: str | os.PathLike, reading: str | None = None) -> Aircraft:
                     raise AircraftDataError(
                         path, term.line, f"reading not declared in [readings] ({', '.join(readings)})", repr(tag))
         moments[moment] = [term for term, tags in rows if tags == "*" or reading in tags.split(",")]
+    known = set(MODEL_SCALARS)
+    for r in readings:  # a declared uncertainty names a number of some reading of the file
+        member = {m: [t for t, tags in rows if tags == "*" or r in tags.split(",")] for m, rows in terms.items()}
+        known |= {name for names in _term_names(member).values() for name in names}
+    for name, entry in declared_uncertainty.items():
+        if name not in known:
+            close = difflib.get_close_matches(name, sorted(known), n=1)
+            raise AircraftDataError(path, entry["line"], "uncertainty of an unknown number (a scalar such as Ixx, "
+                                    "or a term named <moment>:<monomial>[<id>]" + (f"; did you mean {close[0]}?"
+                                                                                   if close else "") + ")", name)
+    own = {name for names in _term_names(moments).values() for name in names} | set(MODEL_SCALARS)
+    uncertainty = {name: entry for name, entry in declared_uncertainty.items() if name in own}
 
     inertia = scalars["inertia"]
     if inertia["Ixx"] * inertia["Izz"] <= inertia["Ixz"] ** 2:
@@ -334,7 +441,7 @@ def parse(path: str | os.PathLike, reading: str | None = None) -> Aircraft:
         raise AircraftDataError(path, seen_at[f"stated.{given[0]}"], "the stated initial attitude needs "
                                 f"{', '.join(_INITIAL)} together", f"missing {', '.join(sorted(set(_INITIAL) - set(given)))}")
     return Aircraft(str(path), reading, texts["aircraft"]["name"], dict(readings), inertia, scalars["geometry"],
-                    scalars["flight"], scalars["validity"], dict(stated), moments)
+                    scalars["flight"], scalars["validity"], dict(stated), moments, uncertainty)
 
 
 def _strip_comment(line: str) -> str:

@@ -27,7 +27,7 @@ __all__ = ["ANGLE_KEYS", "ONE_DECIMAL_KEYS", "PATH_KEYS", "ORDERED_KEYS", "CHECK
 #: value, else ``auto``) is skipped here and left to the schema (wingrock.angles places it inside the range).
 FIGURE_ANGLE_KEYS = tuple(("figure_angles", k) for k in ("stable_deg", "unstable_deg", "limit_cycle_deg"))
 ANGLE_KEYS = (("cases_deg",), *FIGURE_ANGLE_KEYS, ("continuation", "sweep_deg"), ("continuation", "orbit_range_deg"),
-              ("alpha0_grid", "start_deg"), ("alpha0_grid", "stop_deg"))
+              ("alpha0_grid", "start_deg"), ("alpha0_grid", "stop_deg"), ("study", "limit_cycle_deg"))
 #: Angles that name result files and summary keys with one decimal, so may not carry more.
 ONE_DECIMAL_KEYS = (("cases_deg",), *FIGURE_ANGLE_KEYS, ("continuation", "sweep_deg"))
 #: Paths of input files that must exist.
@@ -128,8 +128,61 @@ def _check_simulation(config, sources, ac):
                                                     f"{sim['dt_s']}) = {math.floor(stored)}")
 
 
+def _unknown_number(name, ac):
+    import difflib
+
+    close = difflib.get_close_matches(name, list(ac.numbers()), n=1)
+    return (f"{name!r} is not a number of {ac.source}, reading {ac.reading} (a scalar such as Ixx or V, or a term "
+            "named <moment>:<monomial>[<id>]" + (f"; did you mean {close[0]}?" if close else "") + ")")
+
+
+def _check_study(config, sources, ac):
+    """The map's number and its range, and every declared uncertainty (data file and configuration): a known
+    number, a positive amount, and values that stay in the number's plausible range (a normal's nominal +-
+    UNCERTAINTY_SIGMAS standard deviations, a uniform's whole interval)."""
+    study = config["study"]
+    numbers = ac.numbers()
+    name = study["map"]["parameter"]
+    if name != "auto":
+        if name not in numbers:
+            raise sources.error(["study", "map", "parameter"], _unknown_number(name, ac), name)
+        half = study["map"]["half_width"] * (abs(numbers[name]) or 1.0)
+        problem = _outside_plausible(name, numbers[name], half)
+        if problem:
+            raise sources.error(["study", "map", "half_width"], f"the map over {name} {problem}",
+                                study["map"]["half_width"])
+    overrides = study["uncertainty"]["parameters"]
+    for key, text in overrides.items():
+        where = ["study", "uncertainty", "parameters", key]
+        if key not in numbers:
+            raise sources.error(where, _unknown_number(key, ac), key)
+        try:
+            aircraft.parse_uncertainty(text)
+        except ValueError as err:
+            raise sources.error(where, f"uncertainty of {key}: {err}", text) from None
+    for key, u in ac.uncertainties(overrides).items():
+        normal = u["distribution"] == "normal"
+        spread = u["amount"] * (abs(numbers[key]) if u["kind"] == "relative" else 1.0)
+        problem = _outside_plausible(key, numbers[key], spread * (aircraft.UNCERTAINTY_SIGMAS if normal else 1.0))
+        if problem:
+            what = (f"the uncertainty of {key} ({f'{aircraft.UNCERTAINTY_SIGMAS:g} standard deviations' if normal else 'its interval'}) "
+                    + problem)
+            if key in overrides:
+                raise sources.error(["study", "uncertainty", "parameters", key], what, overrides[key])
+            raise aircraft.AircraftDataError(ac.source, ac.uncertainty[key]["line"], what, key)
+
+
+def _outside_plausible(name, value, spread) -> str | None:
+    """Why value +- spread leaves the plausible range of number ``name``, or None."""
+    lo, hi = aircraft.plausible_range(name)
+    if lo < value - spread and value + spread < hi:
+        return None
+    return (f"reaches [{value - spread:g}, {value + spread:g}], outside the plausible range "
+            f"{lo:g} < {name} < {hi:g}")
+
+
 #: The checks that need the parsed aircraft, in order; add a function (config, sources, aircraft) here.
-CHECKS = (_check_angles, _check_order, _check_simulation)
+CHECKS = (_check_angles, _check_order, _check_simulation, _check_study)
 
 
 def check_inputs(config: Mapping, sources: Sources, schema_path=SCHEMA) -> None:

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from . import expressions, series
-from .aircraft import Aircraft
+from .aircraft import MODEL_SCALARS, Aircraft
 from .parameters import ROOTS, frequency
 
 a0 = sp.Symbol("alpha0", real=True)
@@ -93,23 +93,50 @@ class Constants:
     gV: sp.Rational
 
     @classmethod
-    def of(cls, ac: Aircraft) -> "Constants":
-        R = lambda v: sp.Rational(repr(float(v)))  # noqa: E731 - exact decimal of the printed value
-        i, geo, fl = ac.inertia, ac.geometry, ac.flight
-        qbar_S = R(0.5) * R(fl["rho"]) * R(fl["V"]) ** 2 * R(geo["S"])
-        return cls(R(i["Ixx"]), R(i["Iyy"]), R(i["Izz"]), R(i["Ixz"]), qbar_S * R(geo["b"]),
-                   qbar_S * R(geo["c"]), R(geo["b"]) / (2 * R(fl["V"])), R(geo["c"]) / (2 * R(fl["V"])),
-                   R(fl["g"]) / R(fl["V"]))
+    def of(cls, ac: Aircraft, symbols: dict | None = None) -> "Constants":
+        """From the data file's scalars, exact; ``symbols`` ({name of :data:`MODEL_SCALARS`: Symbol})
+        replace some of them by symbols (the constants are then expressions in those symbols)."""
+        v = {name: _exact(ac.scalar(name)) for name in MODEL_SCALARS}
+        v.update({name: s for name, s in (symbols or {}).items() if name in v})
+        qbar_S = _exact(0.5) * v["rho"] * v["V"] ** 2 * v["S"]
+        return cls(v["Ixx"], v["Iyy"], v["Izz"], v["Ixz"], qbar_S * v["b"], qbar_S * v["c"],
+                   v["b"] / (2 * v["V"]), v["c"] / (2 * v["V"]), v["g"] / v["V"])
 
 
-def moments(ac: Aircraft, k: Constants, pr, qr, rr, alpha, alphad, beta_, betad_):
-    """Aerodynamic moments (L, M, N) = qbar S (b C_l, c C_m, b C_n) for dimensional rates."""
+def _exact(value) -> sp.Rational:
+    """The exact decimal of the printed value."""
+    return sp.Rational(repr(float(value)))
+
+
+def _check_symbols(ac: Aircraft, symbols: dict | None) -> dict:
+    """``symbols`` of :func:`full_model`, checked: names of :meth:`Aircraft.numbers`, sympy Symbols."""
+    symbols = dict(symbols or {})
+    known = ac.numbers()
+    unknown = sorted(n for n in symbols if n not in known)
+    if unknown:
+        raise KeyError(f"not numbers of the data file: {', '.join(map(repr, unknown))} (known: "
+                       f"{', '.join(known)})")
+    bad = [n for n, s in symbols.items() if not isinstance(s, sp.Symbol)]
+    if bad:
+        raise TypeError(f"symbols must be sympy Symbols (got {symbols[bad[0]]!r} for {bad[0]!r})")
+    return symbols
+
+
+def moments(ac: Aircraft, k: Constants, pr, qr, rr, alpha, alphad, beta_, betad_, symbols: dict | None = None):
+    """Aerodynamic moments (L, M, N) = qbar S (b C_l, c C_m, b C_n) for dimensional rates.
+
+    ``symbols`` ({term name of :meth:`Aircraft.term_names`: Symbol}) replace those terms' coefficients."""
     subs = {"a0": a0, "alpha": alpha, "alphadot": alphad * k.c2V, "beta": beta_,
             "betadot": betad_ * k.b2V, "p": pr * k.b2V, "q": qr * k.c2V, "r": rr * k.b2V}
     syms = {name: sp.Symbol(f"_{name}") for name in subs}
+    names = ac.term_names() if symbols else {}
     out = []
     for name, factor in (("C_l", k.qSb), ("C_m", k.qSc), ("C_n", k.qSb)):
-        expr = ac.moment_expr(name, syms)
+        if any(n in symbols for n in names.get(name, ())):
+            expr = sp.Add(*[symbols.get(n, _exact(t.coefficient)) * sp.Mul(*[syms[s] ** e for s, e in t.powers.items()])
+                            for n, t in zip(names[name], ac.moments[name])])
+        else:
+            expr = ac.moment_expr(name, syms)
         out.append(factor * expr.xreplace({syms[n]: v for n, v in subs.items()}))
     return out
 
@@ -127,13 +154,18 @@ def yaw_rate(k: Constants, psid, pr, rr) -> sp.Expr:
     return residual.subs(psid, 0) / -sp.diff(residual, psid)
 
 
-def full_model(ac: Aircraft) -> sp.Matrix:
+def full_model(ac: Aircraft, symbols: dict | None = None) -> sp.Matrix:
     """dy/dt for y = (beta, phi, theta, p, q, r): Euler's equations with Ixz, exact 3-2-1 kinematics.
 
     Aerodynamics with alpha = theta and alpha' = q (Eq. 7); beta' from Eq. 7.
+
+    ``symbols`` ({name: sympy Symbol}, names of :meth:`Aircraft.numbers`: ``"Ixx"``, ``"V"``, ...,
+    ``"C_l:p[L4]"``, ``"C_n:alpha*r"``) keep those numbers of the data file as symbols, e.g. as
+    parameters of a continuation; without it every number is an exact rational.
     """
-    k = Constants.of(ac)
-    L, M, N = moments(ac, k, p, q, r, theta, q, beta, sideslip_rate(k, p, r, phi))
+    symbols = _check_symbols(ac, symbols)
+    k = Constants.of(ac, symbols)
+    L, M, N = moments(ac, k, p, q, r, theta, q, beta, sideslip_rate(k, p, r, phi), symbols)
     inertia = sp.Matrix([[k.Ixx, 0, -k.Ixz], [0, k.Iyy, 0], [-k.Ixz, 0, k.Izz]])
     w = sp.Matrix([p, q, r])
     wdot = inertia.LUsolve(sp.Matrix([L, M, N]) - w.cross(inertia * w))

@@ -295,3 +295,260 @@ def fig_bifurcation(branch, comparison, orders, sweep, tolerance, alpha_range):
              **{f"beta_amp_{key}": orders[f"beta_amp_{key}"] for key, _, _ in ORDERS},
              "sweep_alpha0_deg": np.array(angles), "sweep_beta_amp_simulation": np.array(sims, dtype=float)}
     return fig, table
+
+
+# --- beyond the paper: the parameter studies (wingrock.study) ------------------------------------------------
+
+def _note(ax, text, shared_y=False):
+    """A panel without data: greyed, without ticks (but those of a ``shared_y`` axis), with ``text`` in its
+    middle instead of a failure."""
+    ax.set_facecolor("0.93")
+    ax.set_xticks([])
+    if not shared_y:
+        ax.set_yticks([])
+    ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize=8, color="0.25")
+
+
+def _finite(x):
+    x = np.asarray(x, dtype=float)
+    return x[np.isfinite(x)]
+
+
+#: The three quantities of the sensitivity study: column stem, panel title, unit.
+SENSITIVITY_QUANTITIES = (("onset_deg", "onset", "deg"), ("p1", r"$p_1$ at the onset", r"1/(s rad$^2$)"),
+                          ("beta_amp", r"fifth-order $\beta$ amplitude", "rad"))
+
+
+def fig_sensitivity(table, values, limit_cycle_deg, top=10):
+    """Beyond the paper: a tornado of the ``top`` numbers of the data file with the largest onset change per
+    10 % (``table``: sensitivity.csv, any order), one panel per quantity (the onset, p1 at the onset and the
+    fifth-order beta amplitude at ``limit_cycle_deg``), with bars for a +10 % and a -10 % change of the number
+    (the linear change, so symmetric). ``values`` are the nominal quantities (sensitivity.json's "values"); a
+    quantity that does not exist (its column all nan) gets a grey panel with a note."""
+    onset = np.asarray(table["onset_deg_per_10pct"], dtype=float)
+    order = np.argsort(-np.nan_to_num(np.abs(onset), nan=-1.0), kind="stable")[:top]
+    names = [str(n) for n in np.asarray(table["name"])[order]]
+    y = np.arange(len(order))
+    fig, axes = plt.subplots(1, 3, sharey=True, figsize=(9.0, 0.25 * len(order) + 2.2))
+    out = {"rank": np.asarray(table["rank"], dtype=float)[order], "name": np.array(names, dtype=str),
+           "value": np.asarray(table["value"], dtype=float)[order]}
+    for ax, (key, title, unit) in zip(axes, SENSITIVITY_QUANTITIES):
+        change = np.asarray(table[f"{key}_per_10pct"], dtype=float)[order]
+        out[f"{key}_plus_10pct"], out[f"{key}_minus_10pct"] = change, -change
+        nominal = (values or {}).get(key)
+        where = "" if key != "beta_amp" or limit_cycle_deg is None else rf" at $\alpha_0$ = {limit_cycle_deg:.1f} deg"
+        ax.set_title(f"{title}{where}", fontsize=9)
+        ax.set_xlabel(f"change ({unit})" + ("" if nominal is None else f", nominal {nominal:.4g}"), fontsize=8)
+        if not np.isfinite(change).any():
+            reason = {"onset_deg": "no onset in the validity range",
+                      "p1": "no p1 (no onset, or the\nreduction is refused there)",
+                      "beta_amp": "no limit-cycle angle given" if limit_cycle_deg is None
+                      else "no stable fifth-order cycle at the limit-cycle angle"}[key]
+            _note(ax, reason + ":\nno sensitivity", shared_y=True)
+            continue
+        ax.barh(y - 0.4, change, height=0.4, align="edge", color="C3", label="+10 %")  # above (inverted axis)
+        ax.barh(y, -change, height=0.4, align="edge", color="C0", label="-10 %")
+        ax.axvline(0, color="k", lw=0.8)
+    axes[0].set_yticks(y, names, fontsize=8)
+    axes[0].set_ylim(len(order) - 0.5, -0.5)  # the largest change on top
+    from matplotlib.patches import Patch
+
+    handles = [Patch(color="C3", label="number +10 %"), Patch(color="C0", label="number -10 %")]
+    fig.legend(handles=handles, loc="outside lower center", ncol=2, fontsize=8)
+    fig.suptitle(f"Sensitivities: the {len(order)} numbers that move the onset most (linear, per 10 %)")
+    return fig, out
+
+
+#: Line styles of the onset curve by the kind of the Hopf point (map.csv's kind).
+MAP_KINDS = (("supercritical", "-", "C0", "onset, supercritical ($p_1$ < 0)"),
+             ("subcritical", "--", "C3", "onset, subcritical ($p_1$ > 0)"))
+
+
+def _onset_segments(curve, bautin):
+    """The onset curve with the Bautin points inserted, as (value, alpha0, kind) sorted by value: a Bautin
+    point belongs to both kinds, so that the supercritical and subcritical pieces meet there."""
+    v = np.asarray(curve["value"], dtype=float)
+    a = np.asarray(curve["onset_deg"], dtype=float)
+    kind = np.asarray(curve["kind"]).astype(str)
+    v = np.concatenate([v, [b["value"] for b in bautin]])
+    a = np.concatenate([a, [b["alpha0_deg"] for b in bautin]])
+    kind = np.concatenate([kind, np.array(["bautin"] * len(bautin), dtype=str)])
+    order = np.argsort(v, kind="stable")
+    return v[order], a[order], kind[order]
+
+
+def fig_map(curve, grid, auto_curve, summary, validity=None):
+    """Beyond the paper: the stability map over (P, alpha0) for the map's number P (``summary``: map.json):
+    filled contours of the fifth-order beta amplitude (``grid``: map_grid.csv, long format; blank where there
+    is no stable cycle), the onset curve (``curve``: map.csv) solid where supercritical and dashed where
+    subcritical, AUTO's two-parameter continuation of the Hopf point (``auto_curve``: hopf_curve.csv, may be
+    empty) as markers on it, the Bautin points (stars, with the sign of p5) and the nominal value of P.
+    ``validity``: the alpha0 range (deg) of the axes (map.json's "alpha0_deg"); None: the grid's. The colours
+    span the amplitudes up to their largest, or up to their 95 % quantile (arrow on the colour bar) when the
+    largest is more than twice that (near a fold of cycles, where the fifth order leaves its range)."""
+    name = summary["parameter"]
+    bautin = summary.get("bautin", [])
+    gv, ga, gb = (np.asarray(grid[k], dtype=float) for k in ("value", "alpha0_deg", "beta_amp"))
+    if validity is None and len(ga):
+        validity = (float(ga.min()), float(ga.max()))
+    fig, ax = plt.subplots(figsize=(7.0, 5.2))
+    xs, ys = np.unique(gv), np.unique(ga)
+    if np.isfinite(gb).any() and len(xs) > 1 and len(ys) > 1:
+        Z = np.full((len(ys), len(xs)), np.nan)
+        Z[np.searchsorted(ys, ga), np.searchsorted(xs, gv)] = gb
+        top, q95 = float(np.nanmax(gb)), float(np.nanquantile(gb, 0.95))
+        high = top > 2 * q95
+        levels = np.linspace(0.0, q95 if high else top, 11)
+        filled = ax.contourf(xs, ys, np.ma.masked_invalid(Z), levels=levels, cmap="viridis", alpha=0.85,
+                             extend="max" if high else "neither")
+        fig.colorbar(filled, ax=ax, label=r"fifth-order $\beta$ amplitude (rad)")
+    else:
+        ax.text(0.5, 0.04, "no stable fifth-order cycle on the map", transform=ax.transAxes, ha="center",
+                fontsize=8, color="0.25")
+    v, a, kind = _onset_segments(curve, bautin)
+    for k, ls, colour, label in MAP_KINDS:
+        on = (kind == k) | (kind == "bautin")
+        if (kind == k).any():
+            ax.plot(v, np.where(on, a, np.nan), ls=ls, color=colour, lw=2.0, label=label)
+    kinds = np.asarray(curve["kind"]).astype(str)
+    onset = np.asarray(curve["onset_deg"], dtype=float)
+    unknown = (kinds == "none") & np.isfinite(onset)  # an onset whose reduction is refused: no p1
+    if unknown.any():
+        ax.plot(np.asarray(curve["value"], dtype=float)[unknown], onset[unknown], "x", color="0.3", ms=5,
+                label="onset without $p_1$ (reduction refused)")
+    none = (kinds == "none") & ~np.isfinite(onset)
+    if none.any():
+        cv = np.asarray(curve["value"], dtype=float)
+        edges = np.concatenate([[cv[0]], (cv[1:] + cv[:-1]) / 2, [cv[-1]]])
+        for i in np.flatnonzero(none):
+            ax.axvspan(edges[i], edges[i + 1], color="0.8", lw=0,
+                       label="no onset in the validity range" if i == np.flatnonzero(none)[0] else None)
+    av, aa = (np.asarray(auto_curve[k], dtype=float) for k in ("value", "alpha0_deg"))
+    check = summary.get("auto_check") or {}
+    if len(av):
+        worst = check.get("max_abs_difference_deg")
+        ax.plot(av, aa, "o", ms=2.5, color="k", mfc="none", mew=0.6,
+                label="AUTO: Hopf point continued in (P, " + r"$\alpha_0$)"
+                + ("" if worst is None else f", largest difference {worst:.2g} deg"))
+    else:
+        ax.plot([], [], " ", label="AUTO: no continued Hopf curve")
+    for i, b in enumerate(bautin):
+        sign = "<" if b["p5"] < 0 else ">"
+        ax.plot(b["value"], b["alpha0_deg"], "*", ms=13, color="gold", mec="k", mew=0.8, zorder=5,
+                label="Bautin point ($p_1$ = 0)" if i == 0 else None)
+        ax.annotate(f"Bautin, $p_5$ {sign} 0" + (": fold of cycles" if b.get("fold_of_cycles") else ""),
+                    (b["value"], b["alpha0_deg"]), xytext=(8, 8), textcoords="offset points", fontsize=8,
+                    bbox={"boxstyle": "round", "fc": "w", "ec": "0.5", "alpha": 0.85})
+    ax.axvline(summary["nominal"], color="0.3", ls=":", lw=1.0, label=f"nominal {name} = {summary['nominal']:.4g}")
+    lo, hi = summary.get("range", (float(np.min(curve["value"])), float(np.max(curve["value"]))))
+    ax.set_xlim(lo, hi)
+    if validity is not None:
+        ax.set_ylim(*validity)
+    ax.set_xlabel(f"{name} (the map's number P)")
+    ax.set_ylabel(r"$\alpha_0$ (deg)")
+    ax.set_title(f"Stability map over {name} and " + r"$\alpha_0$")
+    ax.grid(False)
+    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize=8)
+    out = {k: np.asarray(curve[k], dtype=float) for k in ("value", "onset_deg", "p1", "p5")}
+    out["kind"] = np.asarray(curve["kind"]).astype(str)
+    out |= {"auto_value": av, "auto_alpha0_deg": aa,
+            "bautin_value": np.array([b["value"] for b in bautin], dtype=float),
+            "bautin_alpha0_deg": np.array([b["alpha0_deg"] for b in bautin], dtype=float),
+            "bautin_p5": np.array([b["p5"] for b in bautin], dtype=float),
+            "grid_value": gv, "grid_alpha0_deg": ga, "grid_beta_amp": gb}
+    return fig, out
+
+
+#: The two quantities of the uncertainty study: samples.csv column, axis label, colour.
+UNCERTAINTY_QUANTITIES = (("onset_deg", "onset (deg)", "C0"),
+                          ("beta_amp", r"fifth-order $\beta$ amplitude (rad)", "C2"))
+
+
+def _histogram(ax, x, quantiles, label, colour):
+    """Counts of the finite ``x`` with the 5, 50 and 95 % quantiles of uncertainty.json marked."""
+    x = _finite(x)
+    if len(x) < 2 or quantiles is None:
+        return None
+    edges = np.histogram_bin_edges(x, bins="auto")
+    counts, _ = np.histogram(x, edges)
+    ax.stairs(counts, edges, fill=True, color=colour, alpha=0.6)
+    for q, ls in (("q05", ":"), ("q50", "-"), ("q95", ":")):
+        ax.axvline(quantiles[q], color="k", ls=ls, lw=1.0,
+                   label=f"{int(q[1:])} %: {quantiles[q]:.4g} $\\pm$ {1.96 * quantiles[q + '_se']:.2g}")
+    ax.set_xlabel(label)
+    ax.set_ylabel("samples")
+    ax.set_ylim(0, 1.45 * counts.max())  # room for the legend above the bars
+    ax.legend(fontsize=7, loc="upper right", ncol=1)
+    return edges, counts
+
+
+def fig_uncertainty(samples, summary):
+    """Beyond the paper: the uncertainty study (``samples``: samples.csv, ``summary``: uncertainty.json):
+    histograms over the A sample of the onset and of the fifth-order beta amplitude at the limit-cycle angle
+    with the 5, 50 and 95 % quantiles (and 1.96 bootstrap standard errors), and the first-order and total
+    Sobol' indices of both with 1.96-standard-error bars per uncertain number. A quantity without data (a null
+    in the summary) gets a note instead of its histogram or bars."""
+    fig, axes = plt.subplot_mosaic([["onset_deg", "beta_amp"], ["sobol", "sobol"]], figsize=(8.0, 6.5))
+    matrix = np.asarray(samples.get("matrix", np.array([], dtype=str))).astype(str)
+    A = matrix == "A"
+    lc = summary.get("limit_cycle_deg")
+    out = {}
+    for key, label, colour in UNCERTAINTY_QUANTITIES:
+        ax = axes[key]
+        x = np.asarray(samples.get(key, np.full(len(matrix), np.nan)), dtype=float)[A]
+        q = (summary.get("quantiles") or {}).get(key)
+        title = "onset" if key == "onset_deg" else (r"$\beta$ amplitude" + ("" if lc is None else
+                                                                          rf" at $\alpha_0$ = {lc:.1f} deg"))
+        ax.set_title(f"{title}: {len(_finite(x))} of {int(A.sum())} samples", fontsize=9)
+        hist = _histogram(ax, x, q, label, colour)
+        if hist is None:
+            reason = ("no samples" if not A.any() else
+                      {"onset_deg": "no onset in (enough) samples",
+                       "beta_amp": "no limit-cycle angle given" if lc is None
+                       else "no stable fifth-order cycle in (enough) samples"}[key])
+            _note(ax, reason + ":\nno distribution")
+            edges, counts = np.array([]), np.array([])
+        else:
+            edges, counts = hist
+        out[f"{key}_bin_left"], out[f"{key}_bin_right"], out[f"{key}_count"] = edges[:-1], edges[1:], counts
+        out[f"{key}_quantile"] = np.array([np.nan if q is None else q[k] for k in ("q05", "q50", "q95")])
+        out[f"{key}_quantile_se"] = np.array([np.nan if q is None else q[k + "_se"] for k in ("q05", "q50", "q95")])
+    out["quantile_level"] = np.array([0.05, 0.5, 0.95])
+    ax = axes["sobol"]
+    names = [u["name"] for u in summary.get("uncertain", [])]
+    x = np.arange(len(names))
+    out["name"] = np.array(names, dtype=str)
+    missing = []
+    bars = [(key, index) for key, _, _ in UNCERTAINTY_QUANTITIES for index in ("S1", "ST")]
+    width = 0.8 / len(bars)
+    for i, (key, index) in enumerate(bars):
+        s = ((summary.get("sobol") or {}).get(key) or {})
+        value, se = s.get(index), s.get(f"{index}_se")
+        column = f"{index}_{key}"
+        if value is None or not names:
+            out[column] = out[f"{column}_se"] = np.full(len(names), np.nan)
+            if index == "S1":
+                missing.append(f"{'onset' if key == 'onset_deg' else 'beta amplitude'}: no indices "
+                               f"({s.get('blocks', 0)} complete blocks, {s.get('dropped_blocks', 0)} dropped)")
+            continue
+        value = np.array(value, dtype=float)
+        se = np.array(se, dtype=float)
+        colour = dict((k, c) for k, _, c in UNCERTAINTY_QUANTITIES)[key]
+        ax.bar(x - 0.4 + (i + 0.5) * width, value, width, yerr=1.96 * se, capsize=2, color=colour,
+               alpha=1.0 if index == "ST" else 0.5, hatch=None, error_kw={"lw": 0.8},
+               label=f"{index}, {'onset' if key == 'onset_deg' else 'beta amplitude'}")
+        out[column], out[f"{column}_se"] = value, se
+    ax.axhline(0, color="k", lw=0.8)
+    ax.set_xticks(x, names, fontsize=8, rotation=15)
+    ax.set_ylabel("Sobol' index")
+    ax.set_title(r"first-order (S1, light) and total (ST) Sobol' indices, $\pm$1.96 se"
+                 + "".join(f"\n{m}" for m in missing if names), fontsize=9)
+    if not names:
+        _note(ax, "no uncertain numbers declared: no Sobol' indices")
+    if ax.get_legend_handles_labels()[0]:  # below the figure: clear of the error bars
+        fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=4, fontsize=8)
+    probability = summary.get("regime_probability") or {}
+    regimes = ", ".join(f"{k.replace('_', ' ')} {100 * p['p']:.0f} %"
+                        for k, p in sorted(probability.items(), key=lambda kp: (-kp[1]["p"], kp[0])) if p["p"] > 0)
+    fig.suptitle(f"Uncertainty study: {summary.get('samples', 0)} samples" + (f" ({regimes})" if regimes else ""))
+    return fig, out

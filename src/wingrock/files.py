@@ -14,14 +14,15 @@ import numpy as np
 __all__ = ["write_json", "read_json", "write_table", "read_table", "markdown_table"]
 
 
-def write_json(data, path: str | os.PathLike) -> None:
-    """Sorted, indented JSON written atomically; floats rounded to 12 significant digits."""
+def write_json(data, path: str | os.PathLike, exact: bool = False) -> None:
+    """Sorted, indented JSON written atomically; floats rounded to 12 significant digits, or with ``exact``
+    the shortest text that reads back to the same double (data that later steps compute with)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            json.dump(_round(data), fh, indent=1, sort_keys=True, allow_nan=False)
+            json.dump(_round(data, exact), fh, indent=1, sort_keys=True, allow_nan=False)
             fh.write("\n")
         os.replace(tmp, path)
     except BaseException:
@@ -29,25 +30,38 @@ def write_json(data, path: str | os.PathLike) -> None:
         raise
 
 
-def _round(obj):
+def _round(obj, exact=False):
     if isinstance(obj, float):
-        return float(f"{obj:.12g}") if math.isfinite(obj) else None
+        return (obj if exact else float(f"{obj:.12g}")) if math.isfinite(obj) else None
     if isinstance(obj, dict):
-        return {str(k): _round(v) for k, v in obj.items()}
+        return {str(k): _round(v, exact) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
-        return [_round(v) for v in obj]
+        return [_round(v, exact) for v in obj]
     return obj
 
 
 def read_table(path):
-    """A CSV with a header row as {column: float array} (empty cells become nan)."""
+    """A CSV with a header row as {column: float array} (empty cells become nan); a column with text cells
+    (names, regimes) as a str array."""
     with open(path, encoding="utf-8") as fh:
         names = fh.readline().strip().split(",")
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2, encoding="utf-8",
-                      converters=lambda cell: float(cell) if cell else math.nan)
+    try:
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2, encoding="utf-8",
+                          converters=lambda cell: float(cell) if cell else math.nan)
+    except ValueError:  # text cells: column by column
+        with open(path, encoding="utf-8") as fh:
+            rows = [line.rstrip("\n").split(",") for line in fh.readlines()[1:]]
+        return {name: _column([r[i] for r in rows]) for i, name in enumerate(names)}
     if data.size == 0:  # a table without rows (e.g. no branch to continue)
         data = np.empty((0, len(names)))
     return {name: data[:, i] for i, name in enumerate(names)}
+
+
+def _column(cells: list[str]) -> np.ndarray:
+    try:
+        return np.array([float(c) if c else math.nan for c in cells])
+    except ValueError:
+        return np.array(cells, dtype=str)
 
 
 def _cells(values, exact: bool) -> list[str]:

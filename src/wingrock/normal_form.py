@@ -40,11 +40,23 @@ The engine refuses (:class:`ReductionError`) what it cannot do: non-polynomial o
 an origin that is not an equilibrium, no oscillatory pair, another eigenvalue that is not stable,
 and internal resonances |lambda_m -+ i k omega| < RESONANCE_TOLERANCE omega for k = 1..order
 (frequency ratios near 1, 2, 3, ... for a lightly damped mode m).
+
+Eq. 3 is solved degree by degree. At degree d only the degree-d part of N(W) is needed, and it holds
+only the parts of W of degree < d; so every power prod_l W_l^e_l of the field's monomials is kept
+as a truncated polynomial and only its degree-d part is added at step d, as the sum of
+[W_l]_e [lower power]_(d-e) over e (a product of homogeneous parts is a convolution of their
+coefficients, done by index arithmetic on the monomials).
+
+:func:`hopf_normal_form_tangent` differentiates the whole reduction in forward mode with respect to
+parameters of the coefficients (:class:`NormalFormTangent`): the eigenpair and its normalisation by
+bordered systems, every solve M w = rhs of Eq. 3 as dw = M^-1 (drhs - dM w), the products by the
+product rule. The derivatives are exact up to rounding, for sensitivity studies without finite
+differences.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field as _field
 from functools import lru_cache
 
 import numpy as np
@@ -52,7 +64,8 @@ import scipy.linalg
 import sympy as sp
 
 __all__ = ["ORDER", "RESONANCE_TOLERANCE", "STABILITY_MARGIN", "PHASE_SAMPLES", "ReductionError",
-           "PolynomialField", "NormalForm", "hopf_normal_form"]
+           "PolynomialField", "NormalForm", "NormalFormTangent", "waves", "hopf_normal_form",
+           "hopf_normal_form_tangent"]
 
 #: Highest degree of the reduction by default (fifth order: c2, p5, p6).
 ORDER = 5
@@ -116,60 +129,116 @@ class PolynomialField:
     def jacobian(self) -> np.ndarray:
         """A = Df(0)."""
         A = np.zeros((self.dimension, self.dimension))
-        for mon, c in zip(self.exponents, self.coefficients):
-            if mon.sum() == 1:
-                A[:, int(np.argmax(mon))] += c
+        rows, cols = _linear_terms(self.exponents)
+        np.add.at(A.T, cols, np.asarray(self.coefficients, dtype=float)[rows])   # A[:, col] += c
         return A
+
+
+def _linear_terms(exponents):
+    """Rows of the linear monomials of ``exponents`` and the state of each."""
+    exponents = np.asarray(exponents)
+    rows = np.flatnonzero(exponents.sum(axis=1) == 1)
+    return rows, exponents[rows].argmax(axis=1)
 
 
 # --- truncated polynomials in (z, zb): complex arrays over the monomials of degree <= order --------
 
+@dataclass(frozen=True, eq=False)
+class _Basis:
+    """Monomials z^j zb^k, j + k <= order, and the index structures of truncated products.
+
+    The columns are in blocks of one degree d (from 0 up), j descending in a block, so (j, k) is
+    column start[d] + k. The degree-d part of a product P Q of polynomials without constant term
+    is ``np.add.reduceat(P[..., ia] * Q[..., ib], starts, axis=-1)`` for
+    ``ia, ib, starts = products[d]``: ia and ib run over the pairs of columns whose degrees add up
+    to d, sorted by the column k of the degree-d block they fall into, and starts[k] is the first
+    pair of column k (a convolution of the blocks' coefficients as a segment sum: no BLAS call,
+    whose threads would cost more CPU than the small products need).
+    """
+
+    mons: tuple
+    index: dict
+    start: tuple
+    products: dict
+
+    @property
+    def size(self) -> int:
+        return len(self.mons)
+
+
 @lru_cache(maxsize=None)
-def _basis(order: int):
-    """Monomials (j, k) with j + k <= order, their index, and the product table of the truncation."""
-    mons = [(j, d - j) for d in range(order + 1) for j in range(d, -1, -1)]
-    index = {m: i for i, m in enumerate(mons)}
-    K = len(mons)
-    table = np.zeros((K * K, K))
-    for a, (ja, ka) in enumerate(mons):
-        for b, (jb, kb) in enumerate(mons):
-            if ja + jb + ka + kb <= order:
-                table[a * K + b, index[ja + jb, ka + kb]] = 1.0
-    dz, dzb, conj = (np.zeros((K, K)) for _ in range(3))  # d/dz, d/dzb and (j, k) -> (k, j)
-    for a, (j, k) in enumerate(mons):
-        if j:
-            dz[a, index[j - 1, k]] = j
-        if k:
-            dzb[a, index[j, k - 1]] = k
-        conj[a, index[k, j]] = 1.0
-    return mons, index, table, dz, dzb, conj
+def _basis(order: int) -> _Basis:
+    mons = tuple((j, d - j) for d in range(order + 1) for j in range(d, -1, -1))
+    start = tuple(d * (d + 1) // 2 for d in range(order + 2))
+    products = {}
+    for d in range(2, order + 1):
+        ia, ib, kc = [], [], []
+        for e in range(1, d):
+            for ka in range(e + 1):
+                for kb in range(d - e + 1):
+                    ia.append(start[e] + ka)
+                    ib.append(start[d - e] + kb)
+                    kc.append(ka + kb)
+        by_column = np.argsort(kc, kind="stable")
+        starts = np.searchsorted(np.asarray(kc)[by_column], np.arange(d + 1))
+        products[d] = (np.array(ia)[by_column], np.array(ib)[by_column], starts)
+    return _Basis(mons, {m: i for i, m in enumerate(mons)}, start, products)
 
 
-def _product(P, Q, table):
-    """Truncated product of polynomials P (..., K) and Q (K,) or (..., K)."""
-    K = P.shape[-1]
-    outer = P[..., :, None] * Q[..., None, :]
-    return outer.reshape(*P.shape[:-1], K * K) @ table
+@dataclass(frozen=True, eq=False)
+class _Powers:
+    """The powers prod_l W_l^e_l that N(W) needs, as rows of one array P (n + rows, K).
+
+    Rows 0..n-1 are W itself; row n + r is W_factor[r] times row lower[r], the rows sorted by
+    degree, ``active[d]`` of them of degree <= d. Term t of N is ``coefficients[terms[t]]`` times
+    row ``term_rows[t]`` (the field's monomials of degree 2..order; higher ones vanish in the
+    truncation).
+    """
+
+    rows: int
+    factor: np.ndarray
+    lower: np.ndarray
+    active: tuple
+    terms: np.ndarray
+    term_rows: np.ndarray
 
 
-def _nonlinear(field: PolynomialField, W, table, index):
-    """N(W) = f(W) - A W, truncated, for W of shape (n, K)."""
-    one = np.zeros(W.shape[1], dtype=complex)
-    one[index[0, 0]] = 1.0
-    memo = {(0,) * field.dimension: one}
+def _powers(exponents, order: int) -> _Powers:
+    e = np.ascontiguousarray(exponents, dtype=np.int64)
+    return _powers_cached(e.tobytes(), e.shape, order)
 
-    def value(mon):
-        if mon not in memo:
+
+@lru_cache(maxsize=64)
+def _powers_cached(key: bytes, shape: tuple, order: int) -> _Powers:
+    exponents = np.frombuffer(key, dtype=np.int64).reshape(shape)
+    n = shape[1]
+    slot, factor, lower, degree = {}, [], [], []
+
+    def row(mon):                       # W_l times the power one lower in its first state l
+        if sum(mon) == 1:
+            return mon.index(1)
+        if mon not in slot:
             l = next(i for i, e in enumerate(mon) if e)
-            lower = mon[:l] + (mon[l] - 1,) + mon[l + 1:]
-            memo[mon] = _product(value(lower), W[l], table)
-        return memo[mon]
+            below = row(mon[:l] + (mon[l] - 1,) + mon[l + 1:])
+            slot[mon] = len(factor)
+            factor.append(l)
+            lower.append(below)
+            degree.append(sum(mon))
+        return n + slot[mon]
 
-    out = np.zeros_like(W)
-    for mon, c in zip(field.exponents, field.coefficients):
-        if mon.sum() >= 2:
-            out += np.outer(c, value(tuple(int(e) for e in mon)))
-    return out
+    terms = [t for t, mon in enumerate(exponents) if 2 <= mon.sum() <= order]
+    term_rows = [row(tuple(int(e) for e in exponents[t])) for t in terms]
+    perm = np.argsort(degree, kind="stable")
+    new = np.empty(len(perm), dtype=int)
+    new[perm] = np.arange(len(perm))
+    renumber = np.vectorize(lambda r: r if r < n else n + new[r - n], otypes=[int])
+    lower = np.asarray(lower, dtype=int)[perm]
+    degree = np.asarray(degree, dtype=int)[perm]
+    return _Powers(len(perm), np.asarray(factor, dtype=int)[perm],
+                   renumber(lower) if len(lower) else lower,
+                   tuple(int(np.sum(degree <= d)) for d in range(order + 1)),
+                   np.asarray(terms, dtype=int),
+                   renumber(np.asarray(term_rows, dtype=int)) if terms else np.zeros(0, dtype=int))
 
 
 def _critical_pair(A, omega_guess):
@@ -203,6 +272,15 @@ def _check_spectrum(lam, others, order):
                     f"a {k}:1 ratio the single-mode reduction cannot handle")
 
 
+@lru_cache(maxsize=16)
+def waves(order: int, samples: int = PHASE_SAMPLES) -> np.ndarray:
+    """(order, samples) e^{i h psi} for h = 1..order at ``samples`` phases uniform over a period (read-only)."""
+    psi = 2 * np.pi * np.arange(samples) / samples
+    out = np.exp(1j * np.outer(np.arange(1, order + 1), psi))
+    out.flags.writeable = False
+    return out
+
+
 @dataclass(frozen=True)
 class NormalForm:
     """Result of :func:`hopf_normal_form`: Eqs. 1-4 of the module docstring."""
@@ -212,7 +290,7 @@ class NormalForm:
     c: tuple[complex, ...]      # (c1, c2, ...): coefficients of z |z|^2, z |z|^4, ... in Eq. 2
     scale: float                # s = 2 |q_index|: A = s rho
     index: int                  # the state whose amplitude A is
-    W: np.ndarray               # (n, K) coefficients w_jk of Eq. 1 (column order of _basis(order))
+    W: np.ndarray               # (n, K) coefficients w_jk of Eq. 1 (column order of _basis(order).mons)
 
     @property
     def mu(self) -> float:
@@ -283,7 +361,7 @@ class NormalForm:
 
     def harmonics(self, A) -> np.ndarray:
         """(n, order + 1) complex X_ih of the cycle of amplitude A: x_i = X_i0 + 2 Re sum_h X_ih e^{ih psi}."""
-        mons = _basis(self.order)[0]
+        mons = _basis(self.order).mons
         rho = A / self.scale
         X = np.zeros((self.W.shape[0], self.order + 1), dtype=complex)
         for a, (j, k) in enumerate(mons):
@@ -294,14 +372,117 @@ class NormalForm:
     def orbit(self, A, samples: int = PHASE_SAMPLES) -> np.ndarray:
         """(n, samples) states over one period of the cycle of amplitude A, uniform in psi."""
         X = self.harmonics(A)
-        psi = 2 * np.pi * np.arange(samples) / samples
-        waves = np.exp(1j * np.outer(np.arange(1, self.order + 1), psi))
-        return X[:, :1].real + 2 * (X[:, 1:] @ waves).real
+        return X[:, :1].real + 2 * (X[:, 1:] @ waves(self.order, samples)).real
 
     def half_peak_to_peak(self, A) -> np.ndarray:
         """Half peak-to-peak of every state on the cycle of amplitude A (as the continuation measures)."""
         x = self.orbit(A)
         return (x.max(axis=1) - x.min(axis=1)) / 2
+
+
+@dataclass(frozen=True, eq=False)
+class NormalFormTangent:
+    """First derivatives of a :class:`NormalForm` with respect to m real parameters of the field
+    (:func:`hopf_normal_form_tangent`); row t of every array belongs to parameter t.
+
+    They are the derivatives of exactly what :func:`hopf_normal_form` returns, with its
+    normalisation (|q| = 1, q_index real and positive, <p, q> = 1), which they keep: W and the
+    phases of the harmonics depend on it, mu, omega, the coefficients of Eq. 4 and the half
+    peak-to-peak do not. :attr:`base` is the normal form they belong to; the methods taking a
+    normal form ``nf`` refuse any other.
+    """
+
+    deigenvalue: np.ndarray     # (m,) complex: d lambda
+    dc: np.ndarray              # (m, len(c)) complex: d c1, d c2, ...
+    dscale: np.ndarray          # (m,): d s
+    dW: np.ndarray              # (m, n, K) complex: d w_jk
+    base: NormalForm = _field(repr=False)   # the normal form these are the derivatives of
+
+    @property
+    def dmu(self) -> np.ndarray:
+        return 2 * self.deigenvalue.real
+
+    @property
+    def domega(self) -> np.ndarray:
+        return self.deigenvalue.imag
+
+    def _powers_of_scale(self):
+        k = np.arange(1, len(self.base.c) + 1)
+        s = self.base.scale
+        return np.array(self.base.c), 2 * k, s ** (2 * k), self.dscale[:, None] / s
+
+    @property
+    def dradial(self) -> np.ndarray:
+        """(m, len(c)): derivatives of (p1, p5, p7, ...) of :attr:`NormalForm.radial`."""
+        c, k2, s2k, ds_s = self._powers_of_scale()
+        return (self.dc.real - k2 * c.real * ds_s) / s2k
+
+    @property
+    def dangular(self) -> np.ndarray:
+        """(m, len(c)): derivatives of (p4, p6, ...) of :attr:`NormalForm.angular`."""
+        c, k2, s2k, ds_s = self._powers_of_scale()
+        return (self.dc.imag - k2 * c.imag * ds_s) / s2k
+
+    @property
+    def dp1(self) -> np.ndarray:
+        return self.dradial[:, 0]
+
+    def _check(self, nf: NormalForm) -> None:
+        b = self.base
+        if nf is not b and (nf.order, nf.c, nf.scale, nf.eigenvalue) != (b.order, b.c, b.scale, b.eigenvalue):
+            raise ValueError("nf is not the normal form this tangent was computed at")
+
+    def dsteady_amplitude(self, nf: NormalForm) -> np.ndarray | None:
+        """(m,) derivative of ``nf.steady_amplitude()``, None where that is None.
+
+        The root u = A^2 of F(u) = mu/2 + p1 u + p5 u^2 + ... moves by du = -dF(u) / F'(u)
+        (implicit differentiation; F'(u) < 0 on a stable cycle), and dA = du / (2 A).
+        """
+        self._check(nf)
+        A = nf.steady_amplitude()
+        if A is None:
+            return None
+        u = A * A
+        k = np.arange(1, len(nf.c) + 1)
+        slope = np.sum(k * nf.radial * u ** (k - 1))
+        dF = self.dmu / 2 + self.dradial @ u ** k
+        return -dF / slope / (2 * A)
+
+    def dharmonics(self, nf: NormalForm, A, dA) -> np.ndarray:
+        """(m, n, order + 1) complex derivative of ``nf.harmonics(A)`` when A moves by ``dA``
+        ((m,) or a scalar; 0 for the harmonics at a fixed amplitude)."""
+        self._check(nf)
+        basis = _basis(nf.order)
+        m = len(self.deigenvalue)
+        dA = np.broadcast_to(np.asarray(dA, dtype=float), (m,))
+        rho = A / nf.scale
+        drho = dA / nf.scale - A * self.dscale / nf.scale ** 2
+        jk = np.array(basis.mons)
+        cols = np.flatnonzero(jk[:, 0] >= jk[:, 1])
+        D, h = jk[cols].sum(axis=1), jk[cols, 0] - jk[cols, 1]
+        H = np.zeros((basis.size, nf.order + 1))
+        H[cols, h] = rho ** D
+        dH = np.zeros((m, basis.size, nf.order + 1))
+        dH[:, cols, h] = (D * rho ** np.maximum(D - 1, 0))[None, :] * drho[:, None]
+        return self.dW @ H + nf.W @ dH
+
+    def dhalf_peak_to_peak(self, nf: NormalForm, A, dA) -> np.ndarray:
+        """(m, n) derivative of ``nf.half_peak_to_peak(A)`` when A moves by ``dA``.
+
+        Each state's maximum and minimum over the fixed phase samples are differentiated at the
+        samples where they are attained: exact for the discrete extremes (away from ties).
+        """
+        x = nf.orbit(A)
+        samples = x.shape[1]
+        dX = self.dharmonics(nf, A, dA)
+        h = np.arange(1, nf.order + 1)
+
+        def at(sample):
+            psi = 2 * np.pi * sample / samples
+            waves = np.exp(1j * psi[:, None] * h[None, :])          # (n, order)
+            return dX[..., 0].real + 2 * np.einsum("mnh,nh->mn", dX[..., 1:], waves).real
+
+        return (at(x.argmax(axis=1)) - at(x.argmin(axis=1))) / 2
 
 
 def hopf_normal_form(field: PolynomialField, *, order: int = ORDER, index: int = 0,
@@ -312,11 +493,62 @@ def hopf_normal_form(field: PolynomialField, *, order: int = ORDER, index: int =
     i ``omega_guess``; A is the amplitude of state ``index``. Raises :class:`ReductionError`
     (see the module docstring).
     """
+    return _reduce(field, order, index, omega_guess)[0]
+
+
+def hopf_normal_form_tangent(field: PolynomialField, dcoefficients, *, order: int = ORDER, index: int = 0,
+                             omega_guess: float | None = None) -> tuple[NormalForm, NormalFormTangent]:
+    """:func:`hopf_normal_form` and its exact first derivatives with respect to m parameters.
+
+    Parameters
+    ----------
+    field, order, index, omega_guess
+        As for :func:`hopf_normal_form`.
+    dcoefficients : array (m, monomials, n)
+        d field.coefficients / d theta_t for the m real parameters theta_t, on the monomial rows of
+        ``field.exponents``. The constant terms' derivatives must vanish (the equilibrium stays at
+        the origin; :class:`ReductionError` otherwise); a wrong shape or complex values raise
+        ValueError.
+
+    Returns
+    -------
+    (NormalForm, NormalFormTangent)
+        The normal form (the same as :func:`hopf_normal_form`'s) and its derivatives, by forward
+        differentiation of every step of the reduction (eigenpair, normalisation, Eq. 3 degree by
+        degree), all m directions at once.
+    """
+    return _reduce(field, order, index, omega_guess, dcoefficients)
+
+
+def _eigen_tangent(A, lam, q, ell, index, dA):
+    """d lambda, d q, d ell (one row per direction) of A q = lambda q, ell A = lambda ell under
+    dA (m, n, n), with the normalisation of :func:`_reduce`: |q| = 1 and q_index real (d|q|^2 = 0,
+    Im(dq_index / q_index) = 0) and ell q = 1."""
+    n, m = len(q), len(dA)
+    L = A - lam * np.eye(n)
+    zero = np.zeros((1, 1))
+    # (A - lambda) dq0 - dlambda q = -dA q with ell dq0 = 0 (bordered; ell (A - lambda) = 0 gives dlambda)
+    sol = np.linalg.solve(np.block([[L, -q[:, None]], [ell[None, :], zero]]),
+                          np.concatenate([-(dA @ q), np.zeros((m, 1))], axis=1).T).T
+    dq0, dlam = sol[:, :n], sol[:, n]
+    alpha = -(dq0 @ np.conj(q)).real / np.vdot(q, q).real - 1j * (dq0[:, index] / q[index]).imag
+    dq = dq0 + alpha[:, None] * q
+    # (A - lambda)^T dell = -(dA - dlambda)^T ell with dell q = -ell dq
+    rhs = -(np.einsum("mji,j->mi", dA, ell) - dlam[:, None] * ell)
+    sol = np.linalg.solve(np.block([[L.T, ell[:, None]], [q[None, :], zero]]),
+                          np.concatenate([rhs, -(dq @ ell)[:, None]], axis=1).T).T
+    return dlam, dq, sol[:, :n]
+
+
+def _reduce(field: PolynomialField, order: int, index: int, omega_guess, dcoefficients=None):
+    """The reduction of :func:`hopf_normal_form` and, with ``dcoefficients``, its tangent."""
     if order < 3 or order % 2 == 0:
         raise ReductionError(f"order must be odd and at least 3, not {order}")
-    mons, index_of, table, dz, dzb, conj = _basis(order)
-    lows = [m for m, c in zip(field.exponents, field.coefficients) if m.sum() == 0 and np.any(c)]
-    if lows:
+    basis = _basis(order)
+    exponents = np.asarray(field.exponents)
+    coefficients = np.asarray(field.coefficients, dtype=float)
+    degree = exponents.sum(axis=1)
+    if np.any(coefficients[degree == 0]):
         raise ReductionError("the origin is not an equilibrium (constant terms in the vector field)")
     A = field.jacobian()
     lam, q, p, others = _critical_pair(A, omega_guess)
@@ -326,26 +558,98 @@ def hopf_normal_form(field: PolynomialField, *, order: int = ORDER, index: int =
     q = q / np.linalg.norm(q)
     q = q * abs(q[index]) / q[index]          # q_index real and positive
     p = p / np.conj(np.vdot(p, q))            # <p, q> = 1
-    n, K = len(q), len(mons)
-    W = np.zeros((n, K), dtype=complex)
-    W[:, index_of[1, 0]], W[:, index_of[0, 1]] = q, np.conj(q)
+    ell = np.conj(p)                          # ell A = lambda ell, ell q = 1
+    n, K = len(q), basis.size
+    powers = _powers(exponents, order)
+    P = np.zeros((n + powers.rows, K), dtype=complex)
+    W = P[:n]                                 # the first rows of P are W (a view)
+    W[:, basis.index[1, 0]], W[:, basis.index[0, 1]] = q, np.conj(q)
     g = np.zeros(K, dtype=complex)            # nonlinear part of Eq. 2
+    C = coefficients[powers.terms]            # (terms, n)
+    prow, factor, lower = powers.term_rows, powers.factor, powers.lower
     eye = np.eye(n)
+    tangent = dcoefficients is not None
+    if tangent:
+        if np.iscomplexobj(dcoefficients):
+            raise ValueError("dcoefficients must be real: derivatives with respect to real parameters")
+        dcoef = np.asarray(dcoefficients, dtype=float)
+        if dcoef.ndim != 3 or dcoef.shape[1:] != coefficients.shape:
+            raise ValueError(f"dcoefficients must have the shape (m, {coefficients.shape[0]}, "
+                             f"{coefficients.shape[1]}) (m parameters), not {dcoef.shape}")
+        if np.any(dcoef[:, degree == 0]):
+            raise ReductionError("the constant terms have non-zero derivatives: the equilibrium leaves "
+                                 "the origin, which the tangent of the reduction does not follow")
+        m = dcoef.shape[0]
+        dA = np.zeros((m, n, n))
+        for r, col in zip(*_linear_terms(exponents)):
+            dA[:, :, col] += dcoef[:, r, :]
+        dlam, dq, dell = _eigen_tangent(A, lam, q, ell, index, dA)
+        dP = np.zeros((m, n + powers.rows, K), dtype=complex)
+        dW = dP[:, :n]
+        dW[:, :, basis.index[1, 0]], dW[:, :, basis.index[0, 1]] = dq, np.conj(dq)
+        dg = np.zeros((m, K), dtype=complex)
+        dC = dcoef[:, powers.terms]           # (m, terms, n)
     for d in range(2, order + 1):
-        gb = conj @ np.conj(g)                # zb' = conj(g) as a polynomial in (z, zb)
-        rhs = _nonlinear(field, W, table, index_of) - _product(W @ dz, g, table) - _product(W @ dzb, gb, table)
+        lo = basis.start[d]
+        block = slice(lo, lo + d + 1)
+        # the degree-d part of every power: sum_e [W_l]_e [lower]_(d-e), all known at degree < d
+        R = powers.active[d]
+        if R:
+            ia, ib, starts = basis.products[d]
+            fi, li = factor[:R, None], lower[:R, None]
+            X, Y = P[fi, ia], P[li, ib]
+            P[n:n + R, block] = np.add.reduceat(X * Y, starts, axis=-1)
+            if tangent:
+                dP[:, n:n + R, block] = np.add.reduceat(dP[:, fi, ia] * Y + X * dP[:, li, ib], starts, axis=-1)
+        powers_d = P[prow, block]
+        rhs = C.T @ powers_d                  # [N(W)]_d, (n, d + 1)
+        if tangent:
+            drhs = np.swapaxes(dC, 1, 2) @ powers_d + C.T @ dP[:, prow, block]
+        # minus [DW (g - lambda z)]_d: W_z g + W_zb conj(g) over the resonant z^(r+1) zb^r of lower degree
+        for r in range(1, (d - 2) // 2 + 1):
+            e = d - 2 * r - 1                 # degree of W_z, W_zb in the product
+            a_r = basis.index[r + 1, r]
+            jz, kzb = np.arange(e + 1, 0, -1), np.arange(1, e + 2)
+            part = W[:, basis.start[e + 1]:basis.start[e + 2]]
+            wz, wzb = part[:, :-1] * jz, part[:, 1:] * kzb
+            rhs[:, r:r + e + 1] -= wz * g[a_r]
+            rhs[:, r + 1:r + e + 2] -= wzb * np.conj(g[a_r])
+            if tangent:
+                dpart = dW[:, :, basis.start[e + 1]:basis.start[e + 2]]
+                dgr = dg[:, a_r, None, None]
+                drhs[:, :, r:r + e + 1] -= dpart[..., :-1] * jz * g[a_r] + wz * dgr
+                drhs[:, :, r + 1:r + e + 2] -= dpart[..., 1:] * kzb * np.conj(g[a_r]) + wzb * np.conj(dgr)
         for j in range(d, (d + 1) // 2 - 1, -1):
             k = d - j
-            a = index_of[j, k]
+            a = lo + k
             M = (j * lam + k * np.conj(lam)) * eye - A
             if j - k == 1:
-                bordered = np.block([[M, q[:, None]], [np.conj(p)[None, :], np.zeros((1, 1))]])
-                sol = np.linalg.solve(bordered, np.append(rhs[:, a], 0))
+                bordered = np.block([[M, q[:, None]], [ell[None, :], np.zeros((1, 1))]])
+                sol = np.linalg.solve(bordered, np.append(rhs[:, k], 0))
                 W[:, a], g[a] = sol[:n], sol[n]
             else:
-                W[:, a] = np.linalg.solve(M, rhs[:, a])
+                sol = np.linalg.solve(M, rhs[:, k])
+                W[:, a] = sol
+            if tangent:
+                # d(M w) = d rhs: M dw = d rhs - dM w, dM = (j dlambda + k conj(dlambda)) I - dA
+                dMw = (j * dlam + k * np.conj(dlam))[:, None] * sol[:n] - dA @ sol[:n]
+                if j - k == 1:
+                    top = drhs[:, :, k] - dMw - dq * sol[n]
+                    dsol = np.linalg.solve(bordered, np.concatenate([top, -(dell @ sol[:n])[:, None]], axis=1).T).T
+                    dW[:, :, a], dg[:, a] = dsol[:, :n], dsol[:, n]
+                else:
+                    dW[:, :, a] = np.linalg.solve(M, (drhs[:, :, k] - dMw).T).T
             if j == k:
                 W[:, a] = W[:, a].real        # w_jj is real for a real field
-            W[:, index_of[k, j]] = np.conj(W[:, a])
-    c = tuple(complex(g[index_of[m + 1, m]]) for m in range(1, (order - 1) // 2 + 1))
-    return NormalForm(order, complex(lam), c, float(2 * abs(q[index])), index, W)
+                if tangent:
+                    dW[:, :, a] = dW[:, :, a].real
+            W[:, lo + j] = np.conj(W[:, a])   # w_kj = conj(w_jk)
+            if tangent:
+                dW[:, :, lo + j] = np.conj(dW[:, :, a])
+    resonant = [basis.index[r + 1, r] for r in range(1, (order - 1) // 2 + 1)]
+    c = tuple(complex(g[a]) for a in resonant)
+    nf = NormalForm(order, complex(lam), c, float(2 * abs(q[index])), index, W.copy())
+    if not tangent:
+        return nf, None
+    dscale = 2 * (np.conj(q[index]) * dq[:, index]).real / abs(q[index])
+    return nf, NormalFormTangent(dlam, dg[:, resonant], dscale, dW.copy(), nf)

@@ -19,7 +19,7 @@ import numpy as np
 
 from .errors import InputError, one_line
 
-__all__ = ["source_files", "alpha0_grid", "angle_key", "step_error", "run_step", "log"]
+__all__ = ["source_files", "alpha0_grid", "angle_key", "chunk_count", "chunk", "step_error", "run_step", "log"]
 
 log = logging.getLogger("wingrock")
 
@@ -69,6 +69,16 @@ def alpha0_grid(grid: dict, validity: dict) -> np.ndarray:
 def angle_key(alpha0_deg: float) -> str:
     """Summary key of an angle of attack: one decimal ("29.1", "31.0")."""
     return f"{alpha0_deg:.1f}"
+
+
+def chunk_count(items: int, per_chunk: int) -> int:
+    """Jobs that hold ``items`` items, ``per_chunk`` each (the last may hold fewer); 0 for no items."""
+    return -(-items // per_chunk)
+
+
+def chunk(items: int, per_chunk: int, index: int) -> range:
+    """The items of job ``index`` of :func:`chunk_count`."""
+    return range(index * per_chunk, min(items, (index + 1) * per_chunk))
 
 
 def step_error(snakemake, err: BaseException) -> str:

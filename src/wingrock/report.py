@@ -216,3 +216,72 @@ def _theory_section(summaries):
             rows.append((r, label, *("none" if ranges[t] is None else f"{ranges[t][0]:.2f} - {ranges[t][1]:.2f}"
                                      for t in ("within_1pct_deg", "within_5pct_deg"))))
     return out + markdown_table(("reading", "theory", "within 1%", "within 5%"), rows)
+
+
+#: Numbers of the data file listed in the report's sensitivity table.
+TOP_SENSITIVITIES = 10
+
+
+def sensitivity_section(sensitivity: dict, top: int = TOP_SENSITIVITIES) -> list[str]:
+    """Lines of the report's table of the ``top`` numbers with the largest onset sensitivity (sensitivity.json)."""
+    v, angle = sensitivity["values"], sensitivity["limit_cycle_deg"]
+    out = ["## Which numbers of the data file drive the onset", "",
+           f"Exact derivatives of the parametric model (`study/sensitivity.csv` has every number): the change of the "
+           f"onset (now {_fmt(v.get('onset_deg'), '.4f')} deg), of p1 at the onset (now {_fmt(v.get('p1'))}) and "
+           f"of the fifth-order beta amplitude at {angle:g} deg (now {_fmt(v.get('beta_amp'))} rad) when one number "
+           f"grows by {100 * sensitivity['relative_change']:g} % of its value, ranked by the onset's.", ""]
+    rows = [(r["rank"], f"`{r['name']}`", f"{r['value']:g}", _signed(r["onset_deg_per_10pct"], ".4f"),
+             _signed(r["p1_per_10pct"], ".4g"), _signed(r["beta_amp_per_10pct"], ".4g"))
+            for r in sensitivity["ranked"][:top]]
+    return out + markdown_table(("rank", "number", "value", "onset (deg)", "p1", "beta amplitude (rad)"), rows) + [""]
+
+
+def _signed(x, spec):
+    return "n/a" if x is None or x != x else format(x, "+" + spec)
+
+
+def study_markdown(sensitivity: dict, stability_map: dict, uncertainty: dict) -> str:
+    """study/report.md: the sensitivities, the stability map and the uncertainty study of one reading."""
+    out = [f"# Parameter studies, reading {sensitivity['reading']}", ""] + sensitivity_section(sensitivity)
+    m = stability_map
+    out += ["## Stability map", "",
+            f"The onset over `{m['parameter']}` from {m['range'][0]:g} to {m['range'][1]:g} (nominal {m['nominal']:g}; "
+            "`study/map.csv`, `fig_map`), with p1 along it:", ""]
+    out += markdown_table(("stretch", f"from {m['parameter']}", "to"),
+                          [(s["kind"], f"{s['from']:g}", f"{s['to']:g}") for s in m["stretches"]]) + [""]
+    out += [f"- {b['statement']}" for b in m["bautin"]] or ["- No Bautin point (p1 = 0) on the onset curve in this range."]
+    check = m["auto_check"]
+    if check["points"]:
+        out.append(f"- AUTO's two-parameter continuation of the Hopf point: {check['points']} points, largest "
+                   f"difference from the onset curve {_fmt(check['max_abs_difference_deg'], '.2e')} deg "
+                   f"({'within' if check['within'] else 'outside'} {check['tolerance_deg']:g} deg).")
+    else:
+        out.append("- No AUTO check (switched off, or no Hopf point at the nominal numbers).")
+    out += ["", "## Uncertainty", ""]
+    u = uncertainty
+    if not u["uncertain"]:
+        return "\n".join(out + [u["statement"], ""])
+    listed = ", ".join(f"`{e['name']}` ({100 * e['amount']:g} % {e['distribution']})" if e["kind"] == "relative"
+                       else f"`{e['name']}` (+-{e['amount']:g} {e['distribution']})" for e in u["uncertain"])
+    out += [f"{u['samples']} samples ({u['evaluations']} variants, seed {u['seed']}; {u['method']}) of {listed}.", ""]
+    rows = []
+    for key, label, spec in (("onset_deg", "onset (deg)", ".4f"), ("beta_amp", f"beta amplitude at {u['limit_cycle_deg']:g} deg (rad)", ".4f")):
+        q = u["quantiles"][key]
+        rows.append((label, *(("n/a",) * 3 if q is None else
+                              (f"{q[f'q{p}']:{spec}} +- {q[f'q{p}_se']:.1g}" for p in ("05", "50", "95"))),
+                     "n/a" if q is None else q["count"]))
+    out += markdown_table(("quantity", "5 %", "50 %", "95 %", "samples"), rows) + [""]
+    out += markdown_table(("regime", "probability"), [(k, f"{p['p']:.4f} +- {p['se']:.1g}")
+                                                      for k, p in u["regime_probability"].items() if p["p"] > 0]) + [""]
+    if u["causes"]:
+        out += ["Samples without a result, by cause: " + ", ".join(f"{k} {v}" for k, v in u["causes"].items()) + ".", ""]
+    for key, label in (("onset_deg", "onset"), ("beta_amp", "beta amplitude")):
+        s = u["sobol"][key]
+        if s is None or s["S1"] is None:
+            out += [f"Sobol' indices of the {label}: not available (too few complete samples).", ""]
+            continue
+        out += [f"Sobol' indices of the {label} ({s['blocks']} complete blocks, {s['dropped_blocks']} dropped):", ""]
+        out += markdown_table(("number", "first order S1", "total ST"),
+                              [(f"`{e['name']}`", f"{a:.3f} +- {da:.2g}", f"{b:.3f} +- {db:.2g}") for e, a, da, b, db
+                               in zip(u["uncertain"], s["S1"], s["S1_se"], s["ST"], s["ST_se"])]) + [""]
+    return "\n".join(out)

@@ -1,9 +1,10 @@
 # Configuration checks, result paths, the angles of each reading and the table of figure notebooks.
 from pathlib import Path
 
+from wingrock.aircraft import parse as parse_aircraft
 from wingrock.checks import check_at_start
 from wingrock.files import read_json
-from wingrock.pipeline import angle_key, source_files
+from wingrock.pipeline import angle_key, chunk_count, source_files
 
 # Before any job: the whole configuration (schema, paths, angles against the validity range), the aircraft file
 # for every reading; a bad input stops here with one line naming file and line (or --config) and value, and
@@ -19,6 +20,16 @@ AIRCRAFT = Path(config["aircraft"]).stem
 RES = f"results/{AIRCRAFT}"
 #: The reading behind summary.json and the figures.
 R = config["reading"]
+#: The parameter studies of reading R (workflow/rules/study.smk).
+STUDY = f"{RES}/study"
+#: Where the studies take their limit-cycle angle from: the checkpoint's placed angles (``auto``) or nowhere.
+LIMIT_CYCLE_SOURCE = f"{RES}/analysis/{R}/summary.json" if config["study"]["limit_cycle_deg"] == "auto" else []
+#: Jobs of the map (values of P per job) and of the uncertainty study (design rows per job); the rows are
+#: samples * (D + 2) for D declared uncertainties (data file and configuration, checked above).
+_UNCERTAIN = parse_aircraft(config["aircraft"], R).uncertainties(config["study"]["uncertainty"]["parameters"])
+MAP_CHUNKS = chunk_count(config["study"]["map"]["points"], config["study"]["map"]["chunk_points"])
+SAMPLE_CHUNKS = chunk_count(config["study"]["uncertainty"]["samples"] * (len(_UNCERTAIN) + 2) if _UNCERTAIN else 0,
+                            config["study"]["uncertainty"]["chunk_rows"])
 
 
 def angles(reading):
@@ -70,4 +81,12 @@ FIGURE_NOTEBOOKS = {
                                    "comparison_json": f"{CONTINUATION}/comparison.json",
                                    "orders_csv": f"{CONTINUATION}/orders.csv",
                                    "parameters_csv": f"{ANALYSIS}/parameters.csv"}},
+}
+# The figures of the parameter studies (target `study`), drawn by the same rules.
+STUDY_FIGURES = {
+    "fig_sensitivity": {"inputs": {"sensitivity_csv": f"{STUDY}/sensitivity.csv",
+                                   "sensitivity_json": f"{STUDY}/sensitivity.json"}},
+    "fig_map": {"inputs": {"map_csv": f"{STUDY}/map.csv", "map_grid_csv": f"{STUDY}/map_grid.csv",
+                           "hopf_curve_csv": f"{STUDY}/hopf_curve.csv", "map_json": f"{STUDY}/map.json"}},
+    "fig_uncertainty": {"inputs": {"samples_csv": f"{STUDY}/samples.csv", "uncertainty_json": f"{STUDY}/uncertainty.json"}},
 }

@@ -1,0 +1,168 @@
+"""Tests of wingrock.parametric: the model derived once for an aircraft's form against the pipeline's own sympy
+derivations at the nominal numbers, and its exact derivatives against finite differences of recomputations."""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from wingrock import aircraft, eom, linear, parametric, regime, theory
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER = ROOT / "data" / "generic_fighter.txt"
+LIMIT_CYCLE_DEG = 31.0
+
+
+@pytest.fixture(scope="module")
+def paper():
+    ac = aircraft.parse(PAPER)
+    return ac, parametric.ParametricModel.derive(ac)
+
+
+@pytest.fixture(scope="module")
+def pipeline(paper):
+    """The pipeline's numbers by its own routes: Eq. 8 by Lagrange's equations for the eigenvalue onset, the
+    full model's sympy Taylor expansion for the third and fifth orders."""
+    ac, _ = paper
+    onset = linear.Linearisation(eom.derive_cubic(ac)).onset(ac.validity["alpha0_min"], ac.validity["alpha0_max"])
+    return {"onset": onset, "third": theory.AircraftNormalForm(ac, 3), "fifth": theory.AircraftNormalForm(ac, 5)}
+
+
+def test_the_polynomial_is_the_sympy_taylor_expansion_of_the_full_model(paper, pipeline):
+    _, model = paper
+    for alpha0 in (21.0, 29.0, 38.5):
+        ours, theirs = model.field(alpha0), pipeline["fifth"].field(alpha0)
+        a = {tuple(e): c for e, c in zip(ours.exponents, ours.coefficients)}
+        b = {tuple(e): c for e, c in zip(theirs.exponents, theirs.coefficients)}
+        scale = max(np.abs(c).max() for c in b.values())
+        for mon in set(a) | set(b):
+            assert np.abs(a.get(mon, 0) - b.get(mon, 0)).max() <= 1e-13 * scale, mon
+
+
+def test_nominal_numbers_are_the_pipelines_to_1e9(paper, pipeline):
+    _, model = paper
+    v = parametric.evaluate(model, limit_cycle_deg=LIMIT_CYCLE_DEG)
+    assert v.regime == "supercritical"
+    assert v.onset_deg == pytest.approx(pipeline["onset"], rel=1e-9)
+    assert v.p1 == pytest.approx(pipeline["third"].normal_form(pipeline["onset"]).p1, rel=1e-9)
+    steady = pipeline["fifth"].steady(LIMIT_CYCLE_DEG)
+    for key in ("beta_amp", "phi_amp", "theta_mean", "lateral_freq"):
+        assert getattr(v, key) == pytest.approx(steady[key], rel=1e-9), key
+    # mu = 2 Re(lambda_DR) grows through the onset (the exact theory's mu)
+    nf = pipeline["third"].normal_form(pipeline["onset"] + 0.5)
+    assert v.mu_per_deg == pytest.approx(nf.mu / 0.5, rel=0.05)
+
+
+@pytest.mark.parametrize("name, expected", [("supercritical_fighter", "supercritical"),
+                                            ("subcritical_fighter", "subcritical"), ("stable_fighter", "no_onset"),
+                                            ("no_dutch_roll_fighter", "no_dutch_roll")])
+def test_the_regime_of_each_test_aircraft_is_the_pipelines(name, expected):
+    model = parametric.ParametricModel.derive(aircraft.parse(ROOT / "tests" / "data" / f"{name}.txt"), order=3)
+    assert parametric.evaluate(model, fifth=False).regime == expected
+
+
+def test_the_model_survives_its_json_without_sympy(paper):
+    _, model = paper
+    again = parametric.ParametricModel(json.loads(json.dumps(model.to_dict())))
+    P = model.nominal * (1 + 0.01 * np.random.default_rng(3).standard_normal(len(model.nominal)))
+    assert np.array_equal(again.coefficients(0.51, P), model.coefficients(0.51, P))
+
+
+def test_many_variants_at_once_equal_one_at_a_time(paper):
+    _, model = paper
+    rng = np.random.default_rng(4)
+    P = model.nominal * (1 + 0.05 * rng.standard_normal((7, len(model.nominal))))
+    a = np.radians(rng.uniform(20, 40, 7))
+    batch = model.coefficients(a, P)
+    for i in range(7):
+        np.testing.assert_allclose(batch[i], model.coefficients(a[i], P[i]), rtol=1e-14, atol=1e-12)
+
+
+def test_complex_step_coefficient_derivatives_equal_central_differences(paper):
+    _, model = paper
+    a = math.radians(30.0)
+    dC = model.coefficient_derivatives(a)
+    for j in (model.index["Ixz"], model.index["V"], model.index["b"], model.index["C_l:a0*p[L5]"], len(model.names)):
+        step = 1e-6 * (max(abs(model.nominal[j]), 1.0) if j < len(model.names) else 1.0)
+        if j < len(model.names):
+            up, down = model.nominal.copy(), model.nominal.copy()
+            up[j] += step
+            down[j] -= step
+            fd = (model.coefficients(a, up) - model.coefficients(a, down)) / (2 * step)
+        else:
+            fd = (model.coefficients(a + step) - model.coefficients(a - step)) / (2 * step)
+        np.testing.assert_allclose(dC[j], fd, rtol=1e-6, atol=1e-7 * np.abs(fd).max())
+
+
+def _onset(model, P):
+    return regime.first_up(parametric.onsets(model, P).crossings)
+
+
+def _p1(model, P):
+    onset = _onset(model, P)
+    return parametric.reduction(model, onset, P, order=3).p1
+
+
+def _beta_amp(model, P):
+    return parametric.evaluate(model, P, limit_cycle_deg=LIMIT_CYCLE_DEG).beta_amp
+
+
+def _central(f, model, j, h=1e-5):
+    """Central difference of f in number j with a relative step h (absolute for a zero number)."""
+    step = h * max(abs(model.nominal[j]), 1e-3)
+    up, down = model.nominal.copy(), model.nominal.copy()
+    up[j] += step
+    down[j] -= step
+    return (f(model, up) - f(model, down)) / (2 * step)
+
+
+@pytest.fixture(scope="module")
+def exact(paper):
+    _, model = paper
+    return parametric.sensitivities(model, limit_cycle_deg=LIMIT_CYCLE_DEG)
+
+
+def test_onset_sensitivities_equal_finite_differences_to_1e4(paper, exact):
+    # every number whose 10 % change moves the onset by more than 1e-6 deg; the onset is root-found to 1e-12 deg
+    _, model = paper
+    d = exact["onset_deg"]
+    assert exact["values"]["onset_deg"] == pytest.approx(_onset(model, model.nominal), rel=1e-12)
+    checked = 0
+    for j in np.flatnonzero(np.abs(d * model.nominal) * 0.1 > 1e-6):
+        assert d[j] == pytest.approx(_central(_onset, model, j), rel=1e-4), model.names[j]
+        checked += 1
+    assert checked >= 20
+    # numbers that only enter the nonlinear terms do not move the onset at all
+    assert d[model.index["C_l:beta^3"]] == 0 and d[model.index["C_m:alpha^2"]] == 0
+
+
+def _checked_numbers(model, d, top=6):
+    ranked = [int(j) for j in np.argsort(-np.abs(d * model.nominal)) if np.isfinite(d[j])]
+    return sorted(set(ranked[:top]) | {model.index[n] for n in ("Ixx", "Ixz", "V", "C_l:beta^2*p", "C_m:alpha")})
+
+
+def test_p1_sensitivities_through_the_moving_onset_equal_finite_differences_to_1e4(paper, exact):
+    _, model = paper
+    d = exact["p1"]
+    for j in _checked_numbers(model, d):
+        assert d[j] == pytest.approx(_central(_p1, model, j), rel=1e-4, abs=1e-9 * abs(exact["values"]["p1"])), \
+            model.names[j]
+
+
+def test_amplitude_sensitivities_equal_finite_differences_to_1e4(paper, exact):
+    _, model = paper
+    d = exact["beta_amp"]
+    assert exact["values"]["beta_amp"] == pytest.approx(_beta_amp(model, model.nominal), rel=1e-12)
+    for j in _checked_numbers(model, d):
+        assert d[j] == pytest.approx(_central(_beta_amp, model, j), rel=1e-4, abs=1e-9), model.names[j]
+
+
+def test_the_eq8_frequencies_are_the_lagrange_derivations(paper):
+    ac, model = paper
+    named = eom.named_functions(eom.derive_cubic(ac))
+    for alpha0 in (22.0, 33.0):
+        w2, W2 = model.frequencies_squared(math.radians(alpha0))
+        assert math.sqrt(w2) == pytest.approx(named["omega1"](math.radians(alpha0)), rel=1e-12)
+        assert math.sqrt(W2) == pytest.approx(named["Omega"](math.radians(alpha0)), rel=1e-12)

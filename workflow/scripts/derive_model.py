@@ -1,0 +1,13 @@
+"""Rule derive_model: the parametric model of the selected reading (wingrock.parametric), once per aircraft."""
+from wingrock import aircraft, parametric
+from wingrock.files import write_json
+from wingrock.pipeline import log, run_step
+
+
+def main(sm):
+    model = parametric.ParametricModel.derive(aircraft.load(sm.input.aircraft))
+    write_json(model.to_dict(), sm.output.json, exact=True)
+    log.info("%d numbers, %d monomials to order %d", len(model.names), len(model.exponents), model.order)
+
+
+run_step(main, snakemake)  # noqa: F821 - injected by Snakemake
