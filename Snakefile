@@ -23,6 +23,7 @@ rule all:
         expand(f"{RES}/figures/{{name}}.{{ext}}", name=FIGURE_NOTEBOOKS, ext=("png", "pdf", "csv")),
         expand(f"{RES}/eom/{{reading}}/coefficients.{{ext}}", reading=config["readings"], ext=("csv", "md")),
         expand(f"{RES}/analysis/{{reading}}/{{name}}", reading=config["readings"], name=("parameters.csv", "formulas.md")),
+        f"{STUDY}/sensitivity.csv",
 
 
 rule study:
@@ -33,7 +34,7 @@ rule study:
         f"{STUDY}/map.csv",
         f"{STUDY}/map_grid.csv",
         f"{STUDY}/samples.csv",
-        expand(f"{RES}/figures/{{name}}.{{ext}}", name=STUDY_FIGURES, ext=("png", "pdf", "csv")),
+        expand(f"{RES}/figures/{{name}}.{{ext}}", name=["fig_sensitivity", *STUDY_FIGURES], ext=("png", "pdf", "csv")),
 
 
 rule benchmarks:

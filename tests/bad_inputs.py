@@ -152,6 +152,22 @@ CASES = [
              f"{SHIPPED} [readings] (declared: R1, R2)", configfile="readings: [R1, R9]\n"),
     BadInput("config_missing_aircraft_file", "{configfile}:1: config key 'aircraft': no such file (data/nosuch.txt)",
              configfile="aircraft: data/nosuch.txt\n"),
+    BadInput("config_study_unknown_number", "{configfile}:3: config key 'study.map.parameter': 'C_l:p' is not a "
+             f"number of {SHIPPED}, reading R1 (a scalar such as Ixx or V, or a term named "
+             "<moment>:<monomial>[<id>]; did you mean C_l:p[L3]?) (C_l:p)",
+             configfile="study:\n  map:\n    parameter: C_l:p\n"),
+    BadInput("config_study_map_leaves_plausible_range", "{configfile}:4: config key 'study.map.half_width': the map "
+             "over rho reaches [-0.6125, 3.0625], outside the plausible range 0.01 < rho < 2 (1.5)",
+             configfile="study:\n  map:\n    parameter: rho\n    half_width: 1.5\n"),
+    BadInput("config_study_negative_uncertainty", "{configfile}:4: config key 'study.uncertainty.parameters.V': "
+             "uncertainty of V: the amount must be a positive finite number, not -5 (-5 normal)",
+             configfile="study:\n  uncertainty:\n    parameters:\n      V: -5 normal\n"),
+    BadInput("config_study_uncertainty_leaves_plausible_range", "{configfile}:4: config key "
+             "'study.uncertainty.parameters.Ixz': the uncertainty of Ixz (4 standard deviations) reaches "
+             "[-1.29999e+09, 1.30001e+09], outside the plausible range -1e+09 < Ixz < 1e+09 (3.25e8 normal)",
+             configfile="study:\n  uncertainty:\n    parameters:\n      Ixz: 3.25e8 normal\n"),
+    BadInput("config_study_angle_outside_validity", f"{{configfile}}:2: config key 'study.limit_cycle_deg': 41.0 deg "
+             f"{VALIDITY}", configfile="study:\n  limit_cycle_deg: 41.0\n"),
     # --- --config key=value on the command line --------------------------------------------------------------
     BadInput("cli_unknown_reading", f"--config reading=R9: config key 'reading': reading 'R9' is not declared in "
              f"{SHIPPED} [readings] (declared: R1, R2)", config=("reading=R9",)),
@@ -169,6 +185,10 @@ CASES = [
              config=("readngs=[R1]",)),
     BadInput("cli_out_of_range_in_mapping", "--config simulation={t_end_s: 30}: config key 'simulation.t_end_s': 30 is "
              "less than the minimum of 50", config=("simulation={t_end_s: 30}",)),
+    BadInput("cli_study_unknown_uncertain_number", "--config study={uncertainty: {parameters: {Vel: 10 % normal}}}: "
+             "config key 'study.uncertainty.parameters.Vel': 'Vel' is not a number of "
+             f"{SHIPPED}, reading R1 (a scalar such as Ixx or V, or a term named <moment>:<monomial>[<id>]; "
+             "did you mean V?) (Vel)", config=("study={uncertainty: {parameters: {Vel: 10 % normal}}}",)),
     BadInput("cli_readings_not_a_list", "--config readings=R1: config key 'readings': 'R1' is not of type 'array'",
              config=("readings=R1",)),
 ]

@@ -64,7 +64,7 @@ PIPELINE_INPUTS = ("Snakefile", "workflow", "config", "data", "tests")
 #: Everything a reader compares for the default aircraft: figures, their data, executed notebooks, the summary
 #: and the report.
 DEFAULT = "results/generic_fighter"
-FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig_bifurcation")
+FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig_bifurcation", "fig_sensitivity")
 BUILD_TARGETS = [*(path for n in FIGURES for path in figure_outputs(n, DEFAULT).values()),
                  f"{DEFAULT}/summary.json", f"{DEFAULT}/report/replication.md"]
 #: Not collected: tests/_output/ holds the pipeline builds, whose working directories link tests/ back (the test

@@ -28,7 +28,7 @@ from .errors import InputError
 
 __all__ = ["SYMBOLS", "LATERAL", "MOMENT_PARITY", "SCALARS", "STATED", "RANGES", "MAX_COEFFICIENT",
            "END_MARKER", "MODEL_SCALARS", "UNCERTAINTY", "DISTRIBUTIONS", "AircraftDataError", "Term", "Aircraft",
-           "UNCERTAINTY_SIGMAS", "parse_uncertainty", "plausible_range", "parse", "load"]
+           "UNCERTAINTY_SIGMAS", "parse_uncertainty", "plausible_range", "suggest_number", "parse", "load"]
 
 #: Symbols a monomial may use (the rates are non-dimensional: p b/2V, q c/2V, ...).
 SYMBOLS = ("a0", "alpha", "alphadot", "beta", "betadot", "p", "q", "r")
@@ -215,6 +215,17 @@ def plausible_range(name: str) -> tuple[float, float]:
     """The open interval a number of :meth:`Aircraft.numbers` must lie in: :data:`RANGES` for a scalar,
     +-:data:`MAX_COEFFICIENT` for a term coefficient."""
     return RANGES.get(name, (-MAX_COEFFICIENT, MAX_COEFFICIENT))
+
+
+def suggest_number(name: str, known) -> str | None:
+    """The number of ``known`` a misspelt ``name`` most likely meant: a name that extends it with a reading id
+    or line (``C_l:p`` -> ``C_l:p[L3]``), else the longest that it extends (``Vel`` -> ``V``), else the closest
+    by difflib; None if nothing is close."""
+    known = sorted(known)
+    extended = [k for k in known if k.startswith(name) and k[len(name):len(name) + 1] in ("[", "@")]
+    shorter = sorted((k for k in known if name.startswith(k)), key=len, reverse=True)
+    close = difflib.get_close_matches(name, known, n=1)
+    return next(iter(extended + shorter + close), None)
 
 
 def _term_names(moments: dict[str, list[Term]]) -> dict[str, list[str]]:
@@ -415,9 +426,9 @@ def parse(path: str | os.PathLike, reading: str | None = None) -> Aircraft:
         known |= {name for names in _term_names(member).values() for name in names}
     for name, entry in declared_uncertainty.items():
         if name not in known:
-            close = difflib.get_close_matches(name, sorted(known), n=1)
+            close = suggest_number(name, known)
             raise AircraftDataError(path, entry["line"], "uncertainty of an unknown number (a scalar such as Ixx, "
-                                    "or a term named <moment>:<monomial>[<id>]" + (f"; did you mean {close[0]}?"
+                                    "or a term named <moment>:<monomial>[<id>]" + (f"; did you mean {close}?"
                                                                                    if close else "") + ")", name)
     own = {name for names in _term_names(moments).values() for name in names} | set(MODEL_SCALARS)
     uncertainty = {name: entry for name, entry in declared_uncertainty.items() if name in own}

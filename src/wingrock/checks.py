@@ -129,11 +129,9 @@ def _check_simulation(config, sources, ac):
 
 
 def _unknown_number(name, ac):
-    import difflib
-
-    close = difflib.get_close_matches(name, list(ac.numbers()), n=1)
+    close = aircraft.suggest_number(name, ac.numbers())
     return (f"{name!r} is not a number of {ac.source}, reading {ac.reading} (a scalar such as Ixx or V, or a term "
-            "named <moment>:<monomial>[<id>]" + (f"; did you mean {close[0]}?" if close else "") + ")")
+            "named <moment>:<monomial>[<id>]" + (f"; did you mean {close}?" if close else "") + ")")
 
 
 def _check_study(config, sources, ac):

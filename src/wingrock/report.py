@@ -105,10 +105,11 @@ def _angles_sentence(s):
             f"({how('limit_cycle_deg')}); simulated: {', '.join(angle_key(x) for x in a['cases_deg'])} deg.")
 
 
-def markdown(summaries: dict[str, dict], source: str, name: str) -> str:
+def markdown(summaries: dict[str, dict], source: str, name: str, sensitivity: dict | None = None) -> str:
     """The report for the readings in ``summaries`` (first = the default reading) of the aircraft ``name``
     read from the data file ``source``: its regime, its own numbers and, where the file states results
-    (the paper's aircraft does), those beside ours with verdicts."""
+    (the paper's aircraft does), those beside ours with verdicts; with ``sensitivity`` (study/sensitivity.json
+    of the default reading) the numbers of the data file that drive the onset."""
     readings = list(summaries)
     stated = any(s.get("stated") for s in summaries.values())
     out = [f"# Wing-rock report: {name}", "",
@@ -184,7 +185,9 @@ def markdown(summaries: dict[str, dict], source: str, name: str) -> str:
         out += markdown_table(("reading", "alpha0", "beta amp, continuation", "beta amp, simulation", "simulation",
                        "beta amp, analytic"), rows)
     out += [""] + _theory_section(summaries)
-    return "\n".join(out) + "\n"
+    if sensitivity is not None:
+        out += [""] + sensitivity_section(sensitivity)
+    return "\n".join(out).rstrip("\n") + "\n"
 
 
 #: Labels of the theories compared with the continued branch (summary "theory" keys).
@@ -225,7 +228,7 @@ TOP_SENSITIVITIES = 10
 def sensitivity_section(sensitivity: dict, top: int = TOP_SENSITIVITIES) -> list[str]:
     """Lines of the report's table of the ``top`` numbers with the largest onset sensitivity (sensitivity.json)."""
     v, angle = sensitivity["values"], sensitivity["limit_cycle_deg"]
-    out = ["## Which numbers of the data file drive the onset", "",
+    out = [f"## Which numbers of the data file drive the onset (reading {sensitivity['reading']})", "",
            f"Exact derivatives of the parametric model (`study/sensitivity.csv` has every number): the change of the "
            f"onset (now {_fmt(v.get('onset_deg'), '.4f')} deg), of p1 at the onset (now {_fmt(v.get('p1'))}) and "
            f"of the fifth-order beta amplitude at {angle:g} deg (now {_fmt(v.get('beta_amp'))} rad) when one number "

@@ -82,10 +82,10 @@ FIGURE_NOTEBOOKS = {
                                    "orders_csv": f"{CONTINUATION}/orders.csv",
                                    "parameters_csv": f"{ANALYSIS}/parameters.csv"}},
 }
-# The figures of the parameter studies (target `study`), drawn by the same rules.
+FIGURE_NOTEBOOKS["fig_sensitivity"] = {"inputs": {"sensitivity_csv": f"{STUDY}/sensitivity.csv",
+                                                   "sensitivity_json": f"{STUDY}/sensitivity.json"}}
+# The figures of the parameter studies that only the target `study` draws, by the same rules.
 STUDY_FIGURES = {
-    "fig_sensitivity": {"inputs": {"sensitivity_csv": f"{STUDY}/sensitivity.csv",
-                                   "sensitivity_json": f"{STUDY}/sensitivity.json"}},
     "fig_map": {"inputs": {"map_csv": f"{STUDY}/map.csv", "map_grid_csv": f"{STUDY}/map_grid.csv",
                            "hopf_curve_csv": f"{STUDY}/hopf_curve.csv", "map_json": f"{STUDY}/map.json"}},
     "fig_uncertainty": {"inputs": {"samples_csv": f"{STUDY}/samples.csv", "uncertainty_json": f"{STUDY}/uncertainty.json"}},

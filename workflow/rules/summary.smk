@@ -34,6 +34,7 @@ rule write_report:
     input:
         summaries=expand(f"{RES}/summaries/{{reading}}.json", reading=config["readings"]),
         aircraft=f"{RES}/aircraft/{R}.json",
+        sensitivity=f"{STUDY}/sensitivity.json",
         code=source_files("workflow/scripts/write_report.py"),
     output:
         report(f"{RES}/report/replication.md", caption="../report/replication.rst", category="Report"),

@@ -1,0 +1,115 @@
+"""The files of the parameter studies: the keys and columns of each, and the claims the reports make from them.
+
+The study files come from the session's small study build (conftest ``study_builds``: the paper's aircraft,
+reading R1, a 5 x 4 map, 16 samples of the data file's five uncertain numbers); the sensitivity section of the
+replication report from the default build (``pipeline``)."""
+
+import json
+import re
+
+import numpy as np
+import pytest
+from conftest import DEFAULT
+
+from wingrock import aircraft, parametric, study
+from wingrock.files import read_table
+
+STUDY = f"{DEFAULT}/study"
+UNCERTAIN = ["C_l:p[L3]", "C_l:p[L4]", "C_l:a0*p[L5]", "C_l:a0^2*p[L5]", "C_l:a0^3*p[L5]"]
+
+
+@pytest.fixture(scope="module")
+def files(study_builds):
+    root = study_builds["local"] / STUDY
+    return {"root": root, **{name: json.loads((root / f"{name}.json").read_text())
+                             for name in ("sensitivity", "map", "uncertainty", "model")},
+            **{f"{name}_csv": read_table(root / f"{name}.csv") for name in ("sensitivity", "map", "map_grid",
+                                                                            "hopf_curve", "samples")},
+            "report": (root / "report.md").read_text()}
+
+
+def _header(path):
+    return path.read_text().splitlines()[0].split(",")
+
+
+def test_sensitivity_files_have_their_columns_and_one_row_per_number(files, repo_root):
+    numbers = aircraft.parse(repo_root / "data" / "generic_fighter.txt").numbers()
+    assert _header(files["root"] / "sensitivity.csv") == list(study.SENSITIVITY_COLUMNS)
+    table = files["sensitivity_csv"]
+    assert sorted(table["name"]) == sorted(numbers)
+    js = json.loads((files["root"] / "sensitivity.json").read_text())
+    assert set(js) == {"reading", "limit_cycle_deg", "values", "relative_change", "ranked"}
+    assert set(js["values"]) == {"onset_deg", "p1", "beta_amp"} and js["limit_cycle_deg"] == 31.0
+    assert [r["name"] for r in js["ranked"]] == list(table["name"])
+    assert np.allclose([r["onset_deg_per_10pct"] for r in js["ranked"]], table["onset_deg_per_10pct"], rtol=1e-11)
+
+
+def test_map_files_have_their_columns_and_the_configured_points(files):
+    assert _header(files["root"] / "map.csv") == ["value", "onset_deg", "p1", "p5", "l2", "kind"]
+    assert _header(files["root"] / "map_grid.csv") == ["value", "alpha0_deg", "beta_amp"]
+    assert _header(files["root"] / "hopf_curve.csv") == ["value", "alpha0_deg", "frequency"]
+    assert len(files["map_csv"]["value"]) == 5 and len(files["map_grid_csv"]["value"]) == 5 * 4
+    m = json.loads((files["root"] / "map.json").read_text())
+    assert set(m) == {"parameter", "nominal", "range", "stretches", "bautin", "auto_check", "alpha0_deg"}
+    assert set(m["auto_check"]) == {"points", "outside_validity", "max_abs_difference_deg", "tolerance_deg", "within",
+                                    "range"}
+    assert m["parameter"] == "C_l:a0*p[L5]" == files["sensitivity_csv"]["name"][0]   # auto: the largest onset change
+    assert m["auto_check"]["within"] and m["auto_check"]["points"] == len(files["hopf_curve_csv"]["value"]) - \
+        m["auto_check"]["outside_validity"]
+    assert set(files["map_csv"]["kind"]) <= {"supercritical", "subcritical", "none"}
+
+
+def test_sample_files_have_their_columns_and_the_whole_design(files):
+    declared = [e["name"] for e in files["uncertainty"]["uncertain"]]
+    assert _header(files["root"] / "samples.csv") == ["row", "block", "matrix", *declared, *study.RESULT_COLUMNS]
+    s = files["samples_csv"]
+    assert len(s["row"]) == 16 * (len(UNCERTAIN) + 2) and list(s["row"]) == list(range(len(s["row"])))
+    u = files["uncertainty"]
+    assert set(u) == {"samples", "evaluations", "seed", "method", "uncertain", "limit_cycle_deg", "quantiles",
+                      "regime_probability", "causes", "sobol"}
+    assert sorted(e["name"] for e in u["uncertain"]) == sorted(UNCERTAIN)
+    for key in ("onset_deg", "beta_amp"):
+        assert set(u["quantiles"][key]) == {"q05", "q50", "q95", "q05_se", "q50_se", "q95_se", "mean", "count"}
+        assert set(u["sobol"][key]) == {"S1", "ST", "S1_se", "ST_se", "blocks", "dropped_blocks"}
+    assert sum(p["p"] for p in u["regime_probability"].values()) == pytest.approx(1)
+    onset = s["onset_deg"][s["matrix"] == "A"]
+    assert u["quantiles"]["onset_deg"]["q50"] == pytest.approx(np.quantile(onset[np.isfinite(onset)], 0.5), rel=1e-11)
+
+
+def test_the_stored_model_is_the_derived_one(files, repo_root):
+    stored = parametric.ParametricModel(files["model"])
+    fresh = parametric.ParametricModel.derive(aircraft.parse(repo_root / "data" / "generic_fighter.txt"))
+    assert stored.names == fresh.names
+    np.testing.assert_array_equal(stored.coefficients(0.5), fresh.coefficients(0.5))
+
+
+def _rows(report, heading):
+    """The table rows (lists of cells) under the first heading that starts with ``heading``."""
+    part = report.split(heading, 1)[1].split("\n## ", 1)[0]
+    return [[c.strip() for c in line.strip("|").split("|")] for line in part.splitlines()
+            if line.startswith("| ") and not line.startswith("| rank") and not line.startswith("| quantity")
+            and not line.startswith("| regime") and not line.startswith("| number") and not line.startswith("| stretch")]
+
+
+def test_the_study_report_states_what_the_files_hold(files):
+    report, ranked = files["report"], json.loads((files["root"] / "sensitivity.json").read_text())["ranked"]
+    rows = _rows(report, "## Which numbers")
+    assert len(rows) == 10
+    for row, r in zip(rows, ranked):
+        assert row[1] == f"`{r['name']}`" and float(row[3]) == pytest.approx(r["onset_deg_per_10pct"], abs=5e-5)
+    u = files["uncertainty"]
+    onset_row = next(line for line in report.splitlines() if line.startswith("| onset (deg)"))
+    q = u["quantiles"]["onset_deg"]
+    assert [float(x) for x in re.findall(r"(\d+\.\d{4}) \+-", onset_row)] == pytest.approx(
+        [q["q05"], q["q50"], q["q95"]], abs=5e-5)
+    check = json.loads((files["root"] / "map.json").read_text())["auto_check"]
+    assert f"{check['points']} points" in report and "within 0.01 deg" in report
+
+
+def test_the_replication_report_ranks_the_numbers_by_onset_sensitivity(pipeline):
+    report = (pipeline / DEFAULT / "report" / "replication.md").read_text()
+    ranked = read_table(pipeline / STUDY / "sensitivity.csv")
+    rows = _rows(report, "## Which numbers of the data file drive the onset")
+    assert [r[1] for r in rows] == [f"`{n}`" for n in ranked["name"][:10]]
+    # the paper's aircraft: its roll damping drives the onset, the a0 p term of C_l most
+    assert rows[0][1] == "`C_l:a0*p[L5]`" and all("C_l:" in r[1] for r in rows[:5])
