@@ -1,7 +1,7 @@
 """Benchmark the Hopf normal-form engine against a reference revision of it on the aircraft's field.
 
     python benchmarks/bench_normal_form.py [out.json] [--aircraft data/generic_fighter.txt]
-        [--alpha0 31] [--orders 3 5 7 9] [--repeat 5] [--reference HEAD] [--rtol 1e-12]
+        [--alpha0 31] [--orders 3 5 7 9] [--repeat 5] [--reference ba550d0] [--rtol 1e-12]
 
 For each order the full model's Taylor polynomial (``theory.AircraftNormalForm``) is reduced at
 alpha0 on the Dutch-roll pair by the working tree's ``wingrock.normal_form`` and by the
@@ -30,6 +30,8 @@ import numpy as np
 from wingrock import aircraft, normal_form, theory
 
 ROOT = Path(__file__).resolve().parents[1]
+#: The engine before its rewrite (the reduction by dense products of the whole polynomial at every degree).
+REFERENCE = "ba550d0"
 
 
 def reference_engine(revision: str):
@@ -93,7 +95,7 @@ def main(argv=None):
     ap.add_argument("--orders", type=int, nargs="+", default=[3, 5, 7, 9])
     ap.add_argument("--repeat", type=int, default=5, help="best of this many batches")
     ap.add_argument("--batch", type=float, default=0.2, help="CPU seconds of one batch at least")
-    ap.add_argument("--reference", default="HEAD", help="git revision of the engine to compare with")
+    ap.add_argument("--reference", default=REFERENCE, help="git revision of the engine to compare with")
     ap.add_argument("--rtol", type=float, default=1e-12, help="largest relative difference allowed")
     ap.add_argument("--directions", type=int, default=4, help="directions of the timed tangent")
     args = ap.parse_args(argv)

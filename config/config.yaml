@@ -25,7 +25,7 @@ figure_angles:
 # Angles simulated in addition to the figure angles (deg); each must lie in the aircraft's validity range.
 cases_deg: []
 # Time integration (Sec. IV): DOP853 with these tolerances from the initial attitude (rad) with zero body
-# rates ("stated": the data file's [stated] initial attitude, else wingrock.cases.DEFAULT_ATTITUDE).
+# rates ("stated": the data file's [stated] initial attitude, else wingrock.models.DEFAULT_ATTITUDE).
 # Measurements use the final window_s seconds; histories are stored every store_every samples.
 simulation:
   t_end_s: 600.0
