@@ -201,7 +201,8 @@ def fig5(histories, t_max=300.0, step=0.1):
             ax.set_ylabel(label)
         axes[0, j].set_title(rf"$\alpha_0$ = {angle} deg")
         axes[-1, j].set_xlabel("t (s)")
-    axes[0, -1].legend(loc="lower right", fontsize=7)
+    # below the panels, where it covers no trace
+    fig.legend(*axes[0, -1].get_legend_handles_labels(), loc="outside lower center", fontsize=7, ncol=2)
     fig.suptitle("Fig. 5: aircraft response near the onset (analytic envelope dashed)")
     return fig, table
 
@@ -241,35 +242,48 @@ def fig7(history, angle, t_max=20.0, step=0.01):
     top.plot(h["t"], h["C_analytic"], color="C3", lw=1.5, label=r"$C(t)$, Eq. 32 (cn)")
     top.set_ylabel("rad")
     _keep_in_view(top, h["phi_full"], h["C_analytic"])
-    top.legend(loc="upper right", fontsize=8)
     bottom.plot(h["t"], h["C_full"], color="k", lw=0.8, label=r"$\phi$ averaged over a Dutch-roll period, numerical")
     bottom.plot(h["t"], h["C_analytic"], color="C3", lw=1.5, label="Eq. 32 (cn)")
     bottom.plot(h["t"], h["C_small_modulus_analytic"], color="C0", lw=1.0, ls="--", label="Eq. 36")
     bottom.set_ylabel("C (rad)")
     bottom.set_xlabel("t (s)")
-    bottom.legend(loc="lower right", fontsize=7)
+    # the legends below the panels, where they cover no trace (the roll angle fills the top panel)
+    handles, labels = top.get_legend_handles_labels()
+    more = [(h_, l_) for h_, l_ in zip(*bottom.get_legend_handles_labels()) if l_ not in ("Eq. 32 (cn)",)]
+    fig.legend(handles + [h_ for h_, _ in more], labels + [l_ for _, l_ in more], loc="outside lower center",
+               fontsize=7, ncol=2)
     top.set_title(rf"Fig. 7: third mode and roll response at $\alpha_0$ = {angle} deg")
     table = {"t": h["t"], "phi_full": h["phi_full"], "C_full": h["C_full"], "C": h["C_analytic"],
              "C_small_modulus": h["C_small_modulus_analytic"]}
     return fig, table
 
 
-#: Higher orders of the amplitude equation drawn beside the paper's (orders.csv columns, label, colour).
-ORDERS = (("third_order", "exact third order", "C1"), ("fifth_order", "fifth order", "C2"))
+#: Higher orders of the amplitude equation drawn beside the paper's (orders.csv columns, label, colour, style).
+ORDERS = (("third_order", "3rd order", "C1", "-."), ("fifth_order", "5th order", "C2", "-."),
+          ("seventh_order", "7th order", "C4", "-."), ("ninth_order", "9th order", "C5", "-."),
+          ("eleventh_order", "11th order", "C6", "-."), ("thirteenth_order", "13th order", "C7", "-."),
+          ("fifteenth_order", "15th order", "C8", "-"), ("pade", "Pade [4/3], order 15", "C9", ":"))
+#: The error panel is linear within +-ERROR_LINEAR_PCT % and logarithmic beyond, up to +-ERROR_CLIP_PCT %.
+ERROR_LINEAR_PCT, ERROR_CLIP_PCT = 1.0, 100.0
 
 
 def fig_bifurcation(branch, comparison, orders, sweep, tolerance, alpha_range):
-    """Beyond the paper: the continued wing-rock branch (AUTO), the analytic amplitude sqrt(-mu/(2 p1)), the
-    exact third and the fifth order (``orders``: orders.csv) and long simulations, with each theory's error
-    against continuation; without a branch (no onset) the axes span ``alpha_range`` (deg) and say so."""
-    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(7.0, 6.0), height_ratios=(2, 1))
+    """Beyond the paper: the continued wing-rock branch (AUTO), the analytic amplitude sqrt(-mu/(2 p1)), every
+    order of the theory and the Pade resummation (``orders``: orders.csv, in the branch's order, so that past a
+    fold of cycles each order's line goes on from its unstable small cycle to its stable large one) and long
+    simulations, with each
+    theory's error against continuation on a symmetric-log axis (linear within +-1 %, clipped at +-100 % with a
+    note: the paper's MTS error diverges at the Hopf point, where its onset differs); without a branch (no
+    onset) the axes span ``alpha_range`` (deg) and say so."""
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(7.5, 7.0), height_ratios=(3, 2))
     a, amp, stable = branch["alpha0_deg"], branch["beta_amp"], branch["stable"] > 0.5
     top.plot(a, np.where(stable, amp, np.nan), color="k", label="continuation (AUTO), stable")
     top.plot(a, np.where(~stable, amp, np.nan), color="k", ls="--", label="continuation (AUTO), unstable")
     top.plot(comparison["alpha0_deg"], comparison["beta_amp_analytic"], color="C3", ls="--",
              label=r"paper's MTS $\sqrt{-\mu/(2p_1)}$")
-    for key, label, colour in ORDERS:
-        top.plot(orders["alpha0_deg"], orders[f"beta_amp_{key}"], color=colour, ls="-.", lw=1.0, label=label)
+    present = [o for o in ORDERS if f"beta_amp_{o[0]}" in orders]
+    for key, label, colour, style in present:
+        top.plot(orders["alpha0_deg"], orders[f"beta_amp_{key}"], color=colour, ls=style, lw=0.9, label=label)
     if not len(a):
         top.text(0.5, 0.5, "no onset in the validity range: no branch", transform=top.transAxes, ha="center")
         top.set_xlim(*alpha_range)
@@ -278,21 +292,33 @@ def fig_bifurcation(branch, comparison, orders, sweep, tolerance, alpha_range):
     top.plot(angles, [np.nan if s is None else s for s in sims], "o", mfc="none", color="C0",
              label="simulation (full model)")
     top.set_ylabel(r"$\beta$ amplitude (rad)")
-    top.legend(fontsize=8)
+    if len(amp):
+        top.set_ylim(0, 1.3 * np.nanmax(amp))  # a truncation that runs away past the branch stays out of view
     top.set_title("Wing-rock branch: continuation, theory and simulation")
-    bottom.plot(comparison["alpha0_deg"], 100 * comparison["relative_error"], color="C3", label="paper's MTS")
-    for key, label, colour in ORDERS:
-        bottom.plot(orders["alpha0_deg"], 100 * orders[f"relative_error_{key}"], color=colour, ls="-.", lw=1.0,
-                    label=label)
-    bottom.axhspan(-100 * tolerance, 100 * tolerance, color="0.85", label=f"within {100 * tolerance:.0f}%")
-    bottom.set_ylabel("error against AUTO (%)")
+    errors = {"paper's MTS": (comparison["alpha0_deg"], 100 * comparison["relative_error"], "C3", "-")}
+    for key, label, colour, style in present:
+        errors[label] = (orders["alpha0_deg"], 100 * orders[f"relative_error_{key}"], colour, style)
+    clipped = False
+    for label, (x, e, colour, style) in errors.items():
+        e = np.asarray(e, dtype=float)
+        with np.errstate(invalid="ignore"):
+            clipped |= bool(np.any(np.abs(e) > ERROR_CLIP_PCT))
+        bottom.plot(x, np.clip(e, -ERROR_CLIP_PCT, ERROR_CLIP_PCT), color=colour, ls=style, lw=0.9)
+    bottom.axhspan(-100 * tolerance, 100 * tolerance, color="0.88", label=f"within {100 * tolerance:.0f}%")
+    bottom.axhline(0, color="0.5", lw=0.5)
+    bottom.set_yscale("symlog", linthresh=ERROR_LINEAR_PCT)
+    bottom.set_ylim(-ERROR_CLIP_PCT * 1.05, ERROR_CLIP_PCT * 1.05)
+    if clipped:
+        bottom.text(0.99, 0.03, f"clipped at $\\pm${ERROR_CLIP_PCT:.0f}% (the paper's MTS diverges at the Hopf point)",
+                    transform=bottom.transAxes, ha="right", va="bottom", fontsize=7, color="0.3")
+    bottom.set_ylabel("error against AUTO (%)\nsymlog, linear within $\\pm$1%")
     bottom.set_xlabel(r"$\alpha_0$ (deg)")
-    bottom.legend(fontsize=7, ncol=2)
+    fig.legend(*top.get_legend_handles_labels(), loc="outside right center", fontsize=7)
     table = {"alpha0_deg": a, "beta_amp_continuation": amp, "stable": branch["stable"],
              "beta_amp_analytic": comparison["beta_amp_analytic"],
              "relative_error": comparison["relative_error"],
              "orders_alpha0_deg": orders["alpha0_deg"],
-             **{f"beta_amp_{key}": orders[f"beta_amp_{key}"] for key, _, _ in ORDERS},
+             **{f"beta_amp_{key}": orders[f"beta_amp_{key}"] for key, *_ in present},
              "sweep_alpha0_deg": np.array(angles), "sweep_beta_amp_simulation": np.array(sims, dtype=float)}
     return fig, table
 
@@ -402,6 +428,8 @@ def fig_map(curve, grid, auto_curve, summary, validity=None):
         filled = ax.contourf(xs, ys, np.ma.masked_invalid(Z), levels=levels, cmap="viridis", alpha=0.85,
                              extend="max" if high else "neither")
         fig.colorbar(filled, ax=ax, label=r"fifth-order $\beta$ amplitude (rad)")
+        ax.fill([], [], facecolor="white", edgecolor="0.6", lw=0.6,
+                label="no stable fifth-order cycle (stable trim, or past the quintic's reach)")
     else:
         ax.text(0.5, 0.04, "no stable fifth-order cycle on the map", transform=ax.transAxes, ha="center",
                 fontsize=8, color="0.25")
