@@ -166,3 +166,18 @@ def test_the_eq8_frequencies_are_the_lagrange_derivations(paper):
         w2, W2 = model.frequencies_squared(math.radians(alpha0))
         assert math.sqrt(w2) == pytest.approx(named["omega1"](math.radians(alpha0)), rel=1e-12)
         assert math.sqrt(W2) == pytest.approx(named["Omega"](math.radians(alpha0)), rel=1e-12)
+
+
+def test_without_an_onset_the_margin_derivative_equals_finite_differences():
+    # the stable test aircraft: no onset, so the sensitivities are those of the largest Re(lambda_DR)
+    model = parametric.ParametricModel.derive(aircraft.parse(ROOT / "tests" / "data" / "stable_fighter.txt"), order=3)
+    s = parametric.sensitivities(model)
+    assert s["onset_deg"] is None and s["values"]["margin"] < 0
+
+    def margin(m, P):
+        grid = np.linspace(*m.validity, 2001)
+        return float(np.nanmax(m.dutch_roll(np.radians(grid), P).real))
+
+    for name in ("C_l:p[L4]", "C_l:a0*p[L5]", "V"):
+        j = model.index[name]
+        assert s["margin"][j] == pytest.approx(_central(margin, model, j, h=1e-4), rel=2e-3), name

@@ -446,12 +446,27 @@ def sensitivities(model: ParametricModel, P=None, *, limit_cycle_deg: float | No
     (None where the quantity does not exist), plus the values themselves under "values".
 
     The onset by the implicit-function theorem on Re lambda_DR(alpha0, P) = 0; p1 = p1(alpha0*(P), P) by the
-    normal form's tangent and the chain rule; the amplitude at fixed alpha0 by the normal form's tangent."""
+    normal form's tangent and the chain rule; the amplitude at fixed alpha0 by the normal form's tangent.
+    Without an onset, "margin" is the derivative of the largest Re lambda_DR over the validity range (at the
+    alpha0 where it is largest, which does not move to first order): how much nearer the Dutch roll comes to
+    instability, the onset's stand-in; with its value and angle under "values"."""
+    from scipy.optimize import minimize_scalar
+
     from . import regime
 
     P = model.nominal if P is None else np.asarray(P, dtype=float)
-    out = {"values": {}, "onset_deg": None, "p1": None, "beta_amp": None}
-    onset = regime.first_up(onsets(model, P).crossings)
+    out = {"values": {}, "onset_deg": None, "p1": None, "beta_amp": None, "margin": None}
+    scan = onsets(model, P)
+    onset = regime.first_up(scan.crossings)
+    if onset is None and np.isfinite(scan.dutch_roll_real).any():
+        i = int(np.nanargmax(scan.dutch_roll_real))
+        lo, hi = scan.grid_deg[max(i - 1, 0)], scan.grid_deg[min(i + 1, len(scan.grid_deg) - 1)]
+        best = minimize_scalar(lambda a: -float(model.dutch_roll(math.radians(a), P).real), bounds=(lo, hi),
+                               method="bounded", options={"xatol": 1e-9})
+        where = float(best.x) if -best.fun >= scan.dutch_roll_real[i] else float(scan.grid_deg[i])
+        lam, dlam, _ = model.dutch_roll_derivatives(math.radians(where), P)
+        out["margin"] = dlam.real
+        out["values"].update(margin=lam.real, margin_deg=where)
     if onset is not None:
         lam, dlam, dlam_da = model.dutch_roll_derivatives(math.radians(onset), P)
         donset_rad = -dlam.real / dlam_da.real

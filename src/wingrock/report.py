@@ -191,11 +191,19 @@ def markdown(summaries: dict[str, dict], source: str, name: str, sensitivity: di
 
 
 #: Labels of the theories compared with the continued branch (summary "theory" keys).
-THEORIES = {"paper": "paper's MTS (Eq. 10 ordering)", "third_order": "exact third order", "fifth_order": "fifth order"}
+THEORIES = {"paper": "paper's MTS (Eq. 10 ordering)", "third_order": "exact third order", "fifth_order": "fifth order",
+            "seventh_order": "seventh order", "ninth_order": "ninth order", "eleventh_order": "eleventh order",
+            "thirteenth_order": "thirteenth order", "fifteenth_order": "fifteenth order",
+            "pade": "Pade [4/3] in A^2 of the fifteenth order"}
+
+
+def _range(pair):
+    return "none" if pair is None else f"{pair[0]:.2f} - {pair[1]:.2f}"
 
 
 def _theory_section(summaries):
-    """Beyond the paper: p1 at the Hopf point three ways, the paper's error budget, accuracy of each order."""
+    """Beyond the paper: p1 at the Hopf point three ways, the paper's error budget, accuracy of each order, the
+    convergence limit of the amplitude series and the fold of cycles of a subcritical onset."""
     out = ["## Beyond the paper: how good is the paper's theory, and a consistent one", "",
            "p1 at the Hopf point from the paper's MTS, from the exact third-order reduction (full linear operator: "
            "exact Dutch-roll eigenvector and adjoint, damped pitch response; `wingrock.normal_form`) and from the first "
@@ -210,15 +218,44 @@ def _theory_section(summaries):
                                                               "hopf_frequency"))))
     out += markdown_table(("reading", "p1 paper (MTS)", "p1 exact third order", "p1 Lyapunov", "pitch damping %",
                    "eigenvector %", "adjoint %", "Hopf frequency %"), rows) + [""]
-    out += ["Where each theory's beta amplitude stays within 1% and 5% of the continued branch (deg); the "
-            "per-point values are in `continuation/<reading>/orders.csv`.", ""]
+    out += ["Where each theory's beta amplitude stays within 1%, 3% and 5% of the continued branch (deg, the longest "
+            "run of branch points); the per-point values are in `continuation/<reading>/orders.csv`. The default "
+            "predictions at the simulated angles (`analytic_best_order` in the summary) use the order marked best.", ""]
     rows = []
     for r, s in summaries.items():
+        th = s["theory"]
         for key, label in THEORIES.items():
-            ranges = s["theory"][key]
-            rows.append((r, label, *("none" if ranges[t] is None else f"{ranges[t][0]:.2f} - {ranges[t][1]:.2f}"
-                                     for t in ("within_1pct_deg", "within_5pct_deg"))))
-    return out + markdown_table(("reading", "theory", "within 1%", "within 5%"), rows)
+            ranges = th.get(key)
+            if ranges is None:
+                continue
+            best = " (best)" if th.get("best_order") == key else ""
+            rows.append((r, label + best, *(_range(ranges.get(t)) for t in
+                                            ("within_1pct_deg", "within_3pct_deg", "within_5pct_deg"))))
+    out += markdown_table(("reading", "theory", "within 1%", "within 3%", "within 5%"), rows) + [""]
+    out += ["Convergence of the amplitude series dA/dt = A (mu/2 + p1 A^2 + p5 A^4 + ...): its radius A_c in the "
+            "beta amplitude by the root test over the computed coefficients (of the highest order) at each branch "
+            "point, against the amplitude A of the cycle there. Beyond the first alpha0 where A >= A_c no "
+            "truncation converges.", ""]
+    rows = []
+    for r, s in summaries.items():
+        c = s["theory"].get("convergence")
+        if c is None:
+            rows.append((r, "n/a (no branch)", "n/a", "n/a", "n/a"))
+            continue
+        rows.append((r, "whole branch (A < A_c)" if c["limit_deg"] is None else f"{c['limit_deg']:.2f}",
+                     f"{_fmt(c['radius_min'], '.3f')} - {_fmt(c['radius_max'], '.3f')}",
+                     _fmt(c["max_amplitude_over_radius"], ".3f"), c["method"]))
+    out += markdown_table(("reading", "no truncation converges beyond (deg)", "A_c over the branch (rad)",
+                           "largest A / A_c", "estimate"), rows) + [""]
+    folds = {r: s["theory"].get("fold") for r, s in summaries.items() if s["theory"].get("fold")}
+    if folds:
+        out += ["Fold of cycles of the subcritical onset (deg): each order's against the continuation's "
+                "(none: that truncation has no fold between the Hopf point and the validity range's end).", ""]
+        rows = [(r, label, _fmt(f["predicted_deg"].get(key), ".3f"), _fmt(f["continuation_deg"], ".3f"),
+                 _fmt(f["difference_deg"].get(key), "+.3f"))
+                for r, f in folds.items() for key, label in THEORIES.items() if key in f["predicted_deg"]]
+        out += markdown_table(("reading", "theory", "fold", "fold (AUTO)", "difference"), rows) + [""]
+    return out
 
 
 #: Numbers of the data file listed in the report's sensitivity table.
@@ -228,11 +265,24 @@ TOP_SENSITIVITIES = 10
 def sensitivity_section(sensitivity: dict, top: int = TOP_SENSITIVITIES) -> list[str]:
     """Lines of the report's table of the ``top`` numbers with the largest onset sensitivity (sensitivity.json)."""
     v, angle = sensitivity["values"], sensitivity["limit_cycle_deg"]
-    out = [f"## Which numbers of the data file drive the onset (reading {sensitivity['reading']})", "",
-           f"Exact derivatives of the parametric model (`study/sensitivity.csv` has every number): the change of the "
-           f"onset (now {_fmt(v.get('onset_deg'), '.4f')} deg), of p1 at the onset (now {_fmt(v.get('p1'))}) and "
-           f"of the fifth-order beta amplitude at {angle:g} deg (now {_fmt(v.get('beta_amp'))} rad) when one number "
-           f"grows by {100 * sensitivity['relative_change']:g} % of its value, ranked by the onset's.", ""]
+    out = [f"## Which numbers of the data file drive the onset (reading {sensitivity['reading']})", ""]
+    change = f"when one number grows by {100 * sensitivity['relative_change']:g} % of its value"
+    if v.get("onset_deg") is None:
+        margin = v.get("margin")
+        out += ["There is no onset in the validity range at the data file's numbers, so the onset has no sensitivity. "
+                + ("The table ranks the numbers by the change of the largest real part of the Dutch-roll eigenvalue "
+                   f"over the validity range (now {margin:+.4g} 1/s at {v['margin_deg']:.2f} deg; positive: the "
+                   f"Dutch roll comes nearer to instability) {change} (`study/sensitivity.csv` has every number)."
+                   if margin is not None else "There is no Dutch roll in the validity range either: nothing to rank."), ""]
+        if margin is None:
+            return out
+        rows = [(r["rank"], f"`{r['name']}`", f"{r['value']:g}", _signed(r["margin_per_10pct"], ".4g"))
+                for r in sensitivity["ranked"][:top]]
+        return out + markdown_table(("rank", "number", "value", "largest Re(lambda_DR) (1/s)"), rows) + [""]
+    out += [f"Exact derivatives of the parametric model (`study/sensitivity.csv` has every number): the change of the "
+            f"onset (now {_fmt(v.get('onset_deg'), '.4f')} deg), of p1 at the onset (now {_fmt(v.get('p1'))}) and "
+            f"of the fifth-order beta amplitude at {angle:g} deg (now {_fmt(v.get('beta_amp'))} rad) {change}, "
+            "ranked by the onset's.", ""]
     rows = [(r["rank"], f"`{r['name']}`", f"{r['value']:g}", _signed(r["onset_deg_per_10pct"], ".4f"),
              _signed(r["p1_per_10pct"], ".4g"), _signed(r["beta_amp_per_10pct"], ".4g"))
             for r in sensitivity["ranked"][:top]]

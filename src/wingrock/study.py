@@ -45,7 +45,7 @@ REGIMES = ("supercritical", "subcritical", "no_onset", "several_onsets", "no_dut
 AUTO_TOLERANCE_DEG = 0.01
 #: Columns of sensitivity.csv.
 SENSITIVITY_COLUMNS = ("rank", "name", "value", "d_onset_deg", "onset_deg_per_10pct", "d_p1", "p1_per_10pct",
-                       "d_beta_amp", "beta_amp_per_10pct")
+                       "d_beta_amp", "beta_amp_per_10pct", "d_margin", "margin_per_10pct")
 #: The results of each variant (samples.csv after row, block, matrix and the uncertain numbers).
 RESULT_COLUMNS = ("regime", "onset_deg", "p1", "beta_amp", "phi_amp", "theta_mean", "lateral_freq", "cause")
 
@@ -70,18 +70,21 @@ def first_onset(model: ParametricModel, P=None) -> float | None:
 # -- sensitivities -----------------------------------------------------------------------------------------
 
 def sensitivity_rows(model: ParametricModel, *, limit_cycle_deg: float | None, P=None) -> tuple[list[dict], dict]:
-    """One row per number of the data file, ranked by the absolute onset change per 10 %, and the values
-    the derivatives belong to. Columns: rank, name, value, d_onset_deg, onset_deg_per_10pct, d_p1,
-    p1_per_10pct, d_beta_amp, beta_amp_per_10pct (nan where the quantity does not exist)."""
+    """One row per number of the data file, ranked by the absolute onset change per 10 % (without an onset:
+    by the change of the largest Re lambda_DR, the "margin" of :func:`wingrock.parametric.sensitivities`), and
+    the values the derivatives belong to. Columns :data:`SENSITIVITY_COLUMNS` (nan where a quantity does not
+    exist)."""
     P = model.nominal if P is None else np.asarray(P, dtype=float)
     s = parametric.sensitivities(model, P, limit_cycle_deg=limit_cycle_deg)
     nan = np.full(len(model.names), np.nan)
-    cols = {key: nan if s[key] is None else np.asarray(s[key], dtype=float) for key in ("onset_deg", "p1", "beta_amp")}
-    order = np.argsort(-np.nan_to_num(np.abs(cols["onset_deg"] * P), nan=-1.0), kind="stable")
+    keys = ("onset_deg", "p1", "beta_amp", "margin")
+    cols = {key: nan if s[key] is None else np.asarray(s[key], dtype=float) for key in keys}
+    ranking = cols["onset_deg"] if s["onset_deg"] is not None else cols["margin"]
+    order = np.argsort(-np.nan_to_num(np.abs(ranking * P), nan=-1.0), kind="stable")
     rows = []
     for rank, j in enumerate(order, 1):
         row = {"rank": rank, "name": model.names[j], "value": float(P[j])}
-        for key, short in (("onset_deg", "onset_deg"), ("p1", "p1"), ("beta_amp", "beta_amp")):
+        for key, short in zip(keys, keys):
             row[f"d_{short}"] = float(cols[key][j])
             row[f"{short}_per_10pct"] = float(cols[key][j] * RELATIVE_CHANGE * P[j])
         rows.append(row)
@@ -92,7 +95,7 @@ def sensitivity_rows(model: ParametricModel, *, limit_cycle_deg: float | None, P
 
 def map_parameter(configured: str, sensitivity: dict) -> str:
     """The map's number: the configured name, or (``auto``) the first of sensitivity.json's ranking (the
-    largest onset change per 10 %)."""
+    largest onset change per 10 %, or without an onset the largest change of the Dutch roll's margin)."""
     return sensitivity["ranked"][0]["name"] if configured == "auto" else configured
 
 
