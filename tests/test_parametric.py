@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wingrock import aircraft, eom, linear, parametric, regime, theory
+from wingrock import aircraft, eom, parametric, regime, theory
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "data" / "generic_fighter.txt"
@@ -22,12 +22,12 @@ def paper():
 
 
 @pytest.fixture(scope="module")
-def pipeline(paper):
-    """The pipeline's numbers by its own routes: Eq. 8 by Lagrange's equations for the eigenvalue onset, the
-    full model's sympy Taylor expansion for the third and fifth orders."""
+def pipeline(paper, appendix):
+    """The pipeline's numbers by its own routes: Eq. 8 by Lagrange's equations for the eigenvalue onset (the
+    session's shared derivation), the full model's sympy Taylor expansion for the third and fifth orders."""
     ac, _ = paper
-    onset = linear.Linearisation(eom.derive_cubic(ac)).onset(ac.validity["alpha0_min"], ac.validity["alpha0_max"])
-    return {"onset": onset, "third": theory.AircraftNormalForm(ac, 3), "fifth": theory.AircraftNormalForm(ac, 5)}
+    return {"onset": appendix("R1").hopf, "cubic": appendix("R1").cubic, "third": theory.AircraftNormalForm(ac, 3),
+            "fifth": theory.AircraftNormalForm(ac, 5)}
 
 
 def test_the_polynomial_is_the_sympy_taylor_expansion_of_the_full_model(paper, pipeline):
@@ -50,7 +50,12 @@ def test_nominal_numbers_are_the_pipelines_to_1e9(paper, pipeline):
     steady = pipeline["fifth"].steady(LIMIT_CYCLE_DEG)
     for key in ("beta_amp", "phi_amp", "theta_mean", "lateral_freq"):
         assert getattr(v, key) == pytest.approx(steady[key], rel=1e-9), key
-    # mu = 2 Re(lambda_DR) grows through the onset (the exact theory's mu)
+    # mu = 2 Re(lambda_DR), the exact theory's, at angles either side of the onset; it grows through the onset
+    for alpha0 in (27.0, 31.0, 35.0):
+        assert 2 * model.dutch_roll(math.radians(alpha0)).real == pytest.approx(
+            pipeline["third"].normal_form(alpha0).mu, rel=1e-9)
+        assert parametric.reduction(model, alpha0, order=3).mu == pytest.approx(
+            pipeline["third"].normal_form(alpha0).mu, rel=1e-9)
     nf = pipeline["third"].normal_form(pipeline["onset"] + 0.5)
     assert v.mu_per_deg == pytest.approx(nf.mu / 0.5, rel=0.05)
 
@@ -159,9 +164,9 @@ def test_amplitude_sensitivities_equal_finite_differences_to_1e4(paper, exact):
         assert d[j] == pytest.approx(_central(_beta_amp, model, j), rel=1e-4, abs=1e-9), model.names[j]
 
 
-def test_the_eq8_frequencies_are_the_lagrange_derivations(paper):
+def test_the_eq8_frequencies_are_the_lagrange_derivations(paper, pipeline):
     ac, model = paper
-    named = eom.named_functions(eom.derive_cubic(ac))
+    named = eom.named_functions(pipeline["cubic"])
     for alpha0 in (22.0, 33.0):
         w2, W2 = model.frequencies_squared(math.radians(alpha0))
         assert math.sqrt(w2) == pytest.approx(named["omega1"](math.radians(alpha0)), rel=1e-12)
