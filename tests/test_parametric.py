@@ -186,3 +186,12 @@ def test_without_an_onset_the_margin_derivative_equals_finite_differences():
     for name in ("C_l:p[L4]", "C_l:a0*p[L5]", "V"):
         j = model.index[name]
         assert s["margin"][j] == pytest.approx(_central(margin, model, j, h=1e-4), rel=2e-3), name
+
+
+def test_the_scans_of_many_variants_at_once_are_those_one_at_a_time(paper):
+    _, model = paper
+    P = model.nominal * (1 + 0.05 * np.random.default_rng(8).standard_normal((6, len(model.nominal))))
+    for row, scan in zip(P, parametric.onsets(model, P)):
+        one = parametric.onsets(model, row)
+        np.testing.assert_allclose(scan.dutch_roll_real, one.dutch_roll_real, rtol=1e-12, atol=1e-15)
+        assert scan.crossings == one.crossings

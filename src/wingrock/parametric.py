@@ -317,28 +317,36 @@ class Onsets:
     crossings: list[dict] = field(default_factory=list)
 
 
-def onsets(model: ParametricModel, P=None, n_scan: int = N_SCAN) -> Onsets:
+def onsets(model: ParametricModel, P=None, n_scan: int = N_SCAN) -> Onsets | list[Onsets]:
     """Every sign change of Re(lambda_DR) in the validity range: a scan of ``n_scan`` points brackets it
-    and brentq refines it to :data:`ONSET_XTOL_DEG` (the scan of :func:`wingrock.linear.crossings`)."""
+    and brentq refines it to :data:`ONSET_XTOL_DEG` (the scan of :func:`wingrock.linear.crossings`). For a 2-D
+    ``P`` (variants, numbers) the scans of all variants are one array computation, and a list is returned."""
     from scipy.optimize import brentq
 
     P = model.nominal if P is None else np.asarray(P, dtype=float)
     grid = np.linspace(*model.validity, n_scan)
-    J = model.jacobian(np.radians(grid), P)
-    real = model.dutch_roll(np.radians(grid), P, J).real
+    a = np.radians(grid) if P.ndim == 1 else np.radians(grid)[None, :]
+    Pg = P if P.ndim == 1 else P[:, None, :]
+    J = model.jacobian(a, Pg)
+    real = model.dutch_roll(a, Pg, J).real
     # no Dutch roll for the theory where Eq. 8 has omega1^2 <= 0 or Omega^2 <= 0 (as the pipeline's regime)
-    w2, W2 = model.frequencies_squared(np.radians(grid), P, J)
+    w2, W2 = model.frequencies_squared(a, Pg, J)
     real = np.where((w2 > 0) & (W2 > 0), real, np.nan)
 
-    def f(a_deg):
-        return float(model.dutch_roll(math.radians(a_deg), P).real)
+    def refine(row, values):
+        def f(a_deg):
+            return float(model.dutch_roll(math.radians(a_deg), row).real)
 
-    found = []
-    for a, b, fa, fb in zip(grid, grid[1:], real, real[1:]):
-        if np.isfinite(fa) and np.isfinite(fb) and (fa < 0 <= fb or fa >= 0 > fb):
-            found.append({"alpha0_deg": float(brentq(f, a, b, xtol=ONSET_XTOL_DEG, rtol=4 * np.finfo(float).eps)),
-                          "direction": "up" if fa < 0 else "down"})
-    return Onsets(grid, real, found)
+        found = []
+        for lo, hi, fa, fb in zip(grid, grid[1:], values, values[1:]):
+            if np.isfinite(fa) and np.isfinite(fb) and (fa < 0 <= fb or fa >= 0 > fb):
+                found.append({"alpha0_deg": float(brentq(f, lo, hi, xtol=ONSET_XTOL_DEG, rtol=4 * np.finfo(float).eps)),
+                              "direction": "up" if fa < 0 else "down"})
+        return Onsets(grid, values, found)
+
+    if P.ndim == 1:
+        return refine(P, real)
+    return [refine(row, values) for row, values in zip(P, real)]
 
 
 def reduction(model: ParametricModel, alpha0_deg: float, P=None, *, order: int = ORDER, tangent=None):
@@ -400,14 +408,16 @@ class Variant:
         return dict(self.__dict__)
 
 
-def evaluate(model: ParametricModel, P=None, *, limit_cycle_deg: float | None = None, fifth: bool = True) -> Variant:
+def evaluate(model: ParametricModel, P=None, *, limit_cycle_deg: float | None = None, fifth: bool = True,
+             scan: Onsets | None = None) -> Variant:
     """Onset, regime, p1 at the onset and (``fifth``) the fifth-order limit cycle at ``limit_cycle_deg``
-    for the numbers ``P`` (default: nominal). The regime is :func:`wingrock.regime.classify`'s on the scan,
-    with mu = 2 Re lambda_DR (the exact theory's) and the exact p1."""
+    for the numbers ``P`` (default: nominal). The regime is :func:`wingrock.regime.classify`'s on the scan
+    (``scan``: :func:`onsets` of ``P``, computed when not given), with mu = 2 Re lambda_DR (the exact
+    theory's) and the exact p1."""
     from . import regime
 
     P = model.nominal if P is None else np.asarray(P, dtype=float)
-    scan = onsets(model, P)
+    scan = onsets(model, P) if scan is None else scan
     onset = regime.first_up(scan.crossings)
     p1 = slope = None
     refused = None

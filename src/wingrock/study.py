@@ -311,10 +311,11 @@ def evaluate_rows(model: ParametricModel, P, *, limit_cycle_deg: float | None, p
     out = []
     P = np.atleast_2d(P)
     step = max(1, len(P) // 10)
-    for i, row in enumerate(P):
+    scans = parametric.onsets(model, P) if len(P) else []   # the linear scans of all rows at once
+    for i, (row, scan) in enumerate(zip(P, scans)):
         if progress and i % step == 0:
             progress("variant %d of %d", i + 1, len(P))
-        v = parametric.evaluate(model, row, limit_cycle_deg=limit_cycle_deg)
+        v = parametric.evaluate(model, row, limit_cycle_deg=limit_cycle_deg, scan=scan)
         causes = [c for c, missing in (("no_onset", v.onset_deg is None),
                                        ("refused_at_onset", v.onset_deg is not None and v.p1 is None),
                                        ("refused_at_limit_cycle", v.refused is not None and v.p1 is not None),
