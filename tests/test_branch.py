@@ -41,3 +41,40 @@ def test_continued_amplitude_equals_long_simulation(branch, alpha0_deg):
         assert simulated == pytest.approx(continued, rel=0.01), state
     theta_mean = signals.steady_mean(sim.t, sim["theta"], 40.0)
     assert theta_mean == pytest.approx(np.interp(alpha0_deg, res.alpha0_deg, res.mean["theta"]), rel=0.01)
+
+
+def _table(path):
+    return np.genfromtxt(path, delimiter=",", names=True)
+
+
+def test_best_order_meets_the_accuracy_targets_on_the_builds_own_branch(pipeline):
+    """The default build (R1): its best order is within 1 % of its own AUTO branch up to 33 deg and within 3 %
+    over the whole branch; at 31 deg its frequency is within 0.1 % and its pitch offset within 5 % of the
+    simulation; orders.csv has every order's error and the convergence radius at each point."""
+    import json
+
+    from wingrock import theory
+
+    root = pipeline / "results" / "generic_fighter"
+    summary = json.loads((root / "summary.json").read_text())
+    th = summary["theory"]
+    best = th["best_order"]
+    assert best == theory.BEST
+    table = _table(root / "continuation" / "R1" / "orders.csv")
+    a, error = table["alpha0_deg"], np.abs(table[f"relative_error_{best}"])
+    assert np.all(error[a <= 33.0] <= 0.01) and np.all(error <= 0.03)
+    assert a.max() >= 36.5   # the whole branch
+    assert th[best]["within_1pct_deg"][1] >= 33.0 and th[best]["within_3pct_deg"] == [a.min(), a.max()]
+    for key in (*theory.ORDERS, *theory.RESUMMATION):
+        assert set(th[key]) == set(theory.TOLERANCES)
+        assert np.allclose(table[f"relative_error_{key}"], table[f"beta_amp_{key}"] / table["beta_amp_continuation"] - 1,
+                           equal_nan=True)
+    case = summary["cases"]["31.0"]
+    ours, sim = case["analytic_best_order"], case["numerical"]
+    assert ours["lateral_freq"] == pytest.approx(sim["lateral_freq"], rel=1e-3)
+    assert ours["theta_mean"] == pytest.approx(sim["theta_mean"], rel=0.05)
+    assert set(ours) == set(case["analytic_fifth_order"])
+    radius = table["convergence_radius_beta_amp"]
+    assert np.all(np.isfinite(radius) & (radius > 0))
+    conv = th["convergence"]
+    assert conv["radius_min"] == pytest.approx(radius.min()) and conv["radius_max"] == pytest.approx(radius.max())

@@ -195,3 +195,21 @@ def test_the_scans_of_many_variants_at_once_are_those_one_at_a_time(paper):
         one = parametric.onsets(model, row)
         np.testing.assert_allclose(scan.dutch_roll_real, one.dutch_roll_real, rtol=1e-12, atol=1e-15)
         assert scan.crossings == one.crossings
+
+
+def test_the_kinematic_rows_are_the_sympy_taylor_expansion_to_high_order():
+    import sympy as sp
+
+    from wingrock import series
+
+    order = 9
+    mons = parametric._monomials(order)
+    where = {m: i for i, m in enumerate(mons)}
+    y = sp.symbols("beta phi theta p q r", real=True)
+    _, phi, theta, p, q, r = y
+    for row, expr in enumerate((p + (q * sp.sin(phi) + r * sp.cos(phi)) * sp.tan(theta),
+                                q * sp.cos(phi) - r * sp.sin(phi))):
+        expected = np.zeros(len(mons))
+        for mon, c in sp.Poly(sp.Add(*series.taylor(expr, y, order)), *y).terms():
+            expected[where[mon]] = float(c)
+        np.testing.assert_allclose(parametric._kinematics(order, where)[:, row], expected, rtol=1e-15, atol=0)

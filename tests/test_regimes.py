@@ -21,6 +21,7 @@ from conftest import DEFAULT, FIGURES, REGIME_FIGURES, REPO_ROOT
 from conftest import REGIME_AIRCRAFT as AIRCRAFT
 
 from wingrock import aircraft, angles, eom, linear, predict, regime
+from wingrock import theory as wingrock_theory
 
 
 @pytest.fixture(scope="module")
@@ -144,17 +145,19 @@ def test_summary_keys(builds, pipeline):
                                       "sweep_deg", "orbit_range_deg"}
     assert set(default["onset_deg"]) == {"eigenvalue", "mts_mu", "continuation"}
     case = default["cases"]["31.0"]
-    assert set(case) == {"p1", "analytic", "analytic_fifth_order", "numerical", "numerical_cubic",
-                         "analytic_time_history", "errors", "third_mode"}
-    assert set(case["analytic_fifth_order"]) == set(case["analytic"])
+    assert set(case) == {"p1", "analytic", "analytic_fifth_order", "analytic_best_order", "numerical",
+                         "numerical_cubic", "analytic_time_history", "errors", "third_mode"}
+    assert set(case["analytic_fifth_order"]) == set(case["analytic"]) == set(case["analytic_best_order"])
     theory = default["theory"]
-    assert set(theory) == {"p1_hopf", "error_budget", "paper", "third_order", "fifth_order"}
+    assert set(theory) == {"p1_hopf", "error_budget", "paper", *wingrock_theory.ORDERS, *wingrock_theory.RESUMMATION,
+                           "best_order", "convergence", "fold"}
     assert set(theory["p1_hopf"]) == {"paper_mts", "exact", "lyapunov"}
     assert theory["p1_hopf"]["exact"] == pytest.approx(theory["p1_hopf"]["lyapunov"], rel=1e-6)
     assert sum(theory["error_budget"].values()) == pytest.approx(
         100 * (theory["p1_hopf"]["paper_mts"] - theory["p1_hopf"]["exact"]) / abs(theory["p1_hopf"]["exact"]), abs=1e-6)
-    for order in ("paper", "third_order", "fifth_order"):
-        assert set(theory[order]) == {"within_1pct_deg", "within_5pct_deg"}
+    for order in ("paper", *wingrock_theory.ORDERS, *wingrock_theory.RESUMMATION):
+        assert set(theory[order]) == {"within_1pct_deg", "within_3pct_deg", "within_5pct_deg"}
+    assert theory["fold"] is None   # supercritical
 
 
 def test_classify_several_onsets_and_no_dutch_roll():
@@ -232,10 +235,10 @@ def test_no_dutch_roll_where_omega1_squared_is_negative():
 def test_columns_of_the_new_tables(builds, pipeline):
     """The headers of the tables the regime and theory steps write, for the default and a subcritical aircraft,
     and the fifth-order columns agreeing with the summary where both exist."""
-    orders = ("paper", "third_order", "fifth_order")
+    orders = ("paper", *wingrock_theory.ORDERS, *wingrock_theory.RESUMMATION)
     expected = {
-        "continuation/R1/orders.csv": ["alpha0_deg", "beta_amp_continuation", *(f"beta_amp_{o}" for o in orders),
-                                       *(f"relative_error_{o}" for o in orders)],
+        "continuation/R1/orders.csv": ["alpha0_deg", "beta_amp_continuation", "leg", *(f"beta_amp_{o}" for o in orders),
+                                       *(f"relative_error_{o}" for o in orders), "convergence_radius_beta_amp"],
         "continuation/R1/history_fifth_order.csv": ["t", "beta_fifth_order", "phi_fifth_order", "theta_fifth_order"],
         "continuation/R1/comparison.csv": ["alpha0_deg", "beta_amp_continuation", "beta_amp_analytic",
                                            "relative_error", "stable"],
@@ -248,3 +251,17 @@ def test_columns_of_the_new_tables(builds, pipeline):
     table = np.genfromtxt(pipeline / DEFAULT / "continuation/R1/orders.csv", delimiter=",", names=True)
     assert np.allclose(table["relative_error_fifth_order"],
                        table["beta_amp_fifth_order"] / table["beta_amp_continuation"] - 1, equal_nan=True)
+
+
+def test_subcritical_fold_of_cycles_is_predicted(builds):
+    """The subcritical test aircraft: the fifth and seventh orders' fold of cycles within 0.3 deg of AUTO's
+    (25.43 deg). The cubic has none; the higher truncations have none either, as the cycle at the fold (beta
+    amplitude about 0.40 rad) lies past the radius of convergence of the amplitude series (about 0.36 rad)."""
+    th = _summary(builds, "subcritical_fighter")["theory"]
+    fold = th["fold"]
+    assert fold["continuation_deg"] == pytest.approx(25.43, abs=0.01)
+    for order in ("fifth_order", "seventh_order"):
+        assert abs(fold["difference_deg"][order]) < 0.3, order
+    assert fold["predicted_deg"]["third_order"] is None   # the cubic has no fold
+    table = np.genfromtxt(builds["subcritical_fighter"] / "continuation/R1/orders.csv", delimiter=",", names=True)
+    assert (table["leg"] == 1).any()   # the points past the fold, compared with the stable large cycle

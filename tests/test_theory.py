@@ -1,5 +1,7 @@
 """Tests of wingrock.theory and wingrock.error_budget on the aircraft data (readings R1, R2)."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -59,17 +61,24 @@ def test_series_converges_to_the_continued_branch_at_31_deg():
 
 
 def test_summary_keys_and_graceful_without_hopf_point(reading):
-    """About 4 s a reading: the summary derives its predictor, the normal forms of each order and the error
-    budget itself (the default path of theory_summary), and reduces the model at three branch points."""
+    """About 25 s a reading: the summary derives its predictor, the Taylor expansion to the highest order, the
+    normal forms of each order and the error budget itself (the default path of theory_summary), and reduces the
+    model at three branch points."""
     ac, cubic, P, hopf = reading
     a = np.array([hopf + 0.01, hopf + 0.3, hopf + 0.8])
     fifth = theory.AircraftNormalForm(ac, 5)
     ref = fifth.beta_amplitude(a)   # the fifth order is then exact
     out = theory.theory_summary(ac, cubic, a, ref, hopf)
-    assert set(out) == {"p1_hopf", "error_budget", "paper", "third_order", "fifth_order"}
+    assert set(out) == {"p1_hopf", "error_budget", "paper", *theory.ORDERS, *theory.RESUMMATION, "best_order",
+                        "convergence", "fold"}
     assert set(out["p1_hopf"]) == {"paper_mts", "exact", "lyapunov"}
     assert set(out["error_budget"]) == set(error_budget.PIECES)
     assert out["fifth_order"]["within_1pct_deg"] == [a[0], a[-1]]
+    assert set(out["fifth_order"]) == set(theory.TOLERANCES)
+    assert out["best_order"] == theory.BEST and out["fold"] is None   # supercritical: no fold of cycles
+    assert set(out["convergence"]) == {"order", "method", "limit_deg", "max_amplitude_over_radius", "radius_min",
+                                       "radius_max"}
+    assert out["convergence"]["order"] == max(theory.ORDERS.values()) and out["convergence"]["limit_deg"] is None
     # without a Hopf point: only the p1 and error-budget entries depend on it (the order ranges were checked
     # above), so the amplitudes at the branch points are not computed again
     none = theory.theory_summary(ac, cubic, a, ref, None, amplitudes={}, predictor=P)
@@ -77,3 +86,60 @@ def test_summary_keys_and_graceful_without_hopf_point(reading):
     below = fifth.steady(hopf - 2.0)
     assert below == {"limit_cycle": False, "beta_amp": None, "phi_amp": None, "theta_mean": None,
                      "lateral_freq": None}
+
+
+def _symmetric_field(R: float, terms: int, sigma: float = 0.1, omega: float = 2.0):
+    """x' = sigma x - omega y - x r^2 sum_k (r^2/R^2)^k, y' likewise (r^2 = x^2 + y^2, k < terms): already in
+    normal form, with dA/dt = sigma A - A^3 sum_k (A^2/R^2)^k for the amplitude A of x, whose series in u = A^2
+    has the radius R^2."""
+    import sympy as sp
+
+    from wingrock.normal_form import PolynomialField
+
+    x, y = sp.symbols("x y")
+    r2 = x ** 2 + y ** 2
+    series = sum((r2 / R ** 2) ** k for k in range(terms))
+    return PolynomialField.from_sympy([sigma * x - omega * y - x * r2 * series,
+                                       omega * x + sigma * y - y * r2 * series], [x, y])
+
+
+def test_convergence_radius_is_the_closed_forms():
+    from wingrock import normal_form
+
+    R = 0.45
+    nf = normal_form.hopf_normal_form(_symmetric_field(R, 7), order=15, index=0)
+    assert nf.radial == pytest.approx([-R ** (-2 * k) for k in range(7)], rel=1e-9)
+    assert theory.convergence_radius(nf.radial) == pytest.approx(R, rel=1e-9)
+    # a geometric series with a prefactor: the fitted slope gives the radius, not the first root of a single term
+    assert theory.convergence_radius(5.0 * 0.2 ** -np.arange(1, 8)) == pytest.approx(math.sqrt(0.2), rel=1e-9)
+    assert theory.convergence_radius([-2.0, 0.3]) is None      # too few coefficients
+    assert theory.convergence_radius([-2.0, 1.0, 0.5, 0.25]) is None   # decaying: no finite radius seen
+
+
+def test_cycles_and_fold_of_a_bautin_normal_form():
+    """dA/dt = A (mu/2 + p1 A^2 + p5 A^4) with p1 > 0 > p5: the unstable cycle u = A^2 below the onset meets the
+    stable one at the fold mu/2 = p1^2 / (4 p5)."""
+    from wingrock.normal_form import NormalForm
+
+    def nf(mu, p1=1.0, p5=-2.0):
+        return NormalForm(5, complex(mu / 2, 3.0), (complex(p1), complex(p5)), 1.0, 0, np.zeros((2, 21), complex))
+
+    found = theory.cycles(nf(-0.2))
+    u = np.roots([-2.0, 1.0, -0.1])[::-1]   # -2 u^2 + u - 0.1 = 0, ascending
+    assert [c[1] for c in found] == [False, True]
+    assert [c[0] ** 2 for c in found] == pytest.approx(sorted(u), rel=1e-9)
+    assert theory.cycles(nf(-0.3)) == []   # below the fold: mu/2 < -p1^2 / (8) = -0.125
+    assert theory.cycles(nf(0.1, p1=-1.0, p5=0.0))[0][1] and theory.cycles(nf(-0.1, p1=-1.0)) == []
+
+    class Model:   # an AircraftNormalForm stand-in whose mu/2 = (alpha0 - 30) / 10
+        order = 5
+
+        def normal_form(self, a):
+            return nf((a - 30.0) / 5.0)
+
+    assert theory.fold(Model(), 30.0, 20.0) == pytest.approx(30.0 - 10 * 0.125, abs=1e-6)
+
+
+def test_branch_legs_count_the_turns():
+    assert theory.branch_legs([29.2, 28.0, 26.0, 25.4, 26.0, 28.0, 29.3, 28.0]).tolist() == [0, 0, 0, 0, 1, 1, 1, 2]
+    assert theory.branch_legs([29.2, 30.0, 31.0]).tolist() == [0, 0, 0]

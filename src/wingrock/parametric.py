@@ -58,12 +58,48 @@ _BETA, _PHI, _THETA = 0, 1, 2
 _GYRO = ((0, "pq"), (0, "qr"), (1, "pr"), (1, "rr"), (1, "pp"), (2, "pq"), (2, "qr"))
 
 
+def _compositions(total: int, parts: int):
+    """Exponent tuples of ``parts`` non-negative integers adding up to ``total``, lexicographically descending."""
+    if parts == 1:
+        yield (total,)
+        return
+    for first in range(total, -1, -1):
+        for rest in _compositions(total - first, parts - 1):
+            yield (first, *rest)
+
+
 def _monomials(order: int) -> list[tuple[int, ...]]:
     """Exponent tuples in y of total degree 0..order, by degree, then lexicographically descending."""
-    out = []
-    for d in range(order + 1):
-        out += sorted((m for m in itertools.product(range(d + 1), repeat=6) if sum(m) == d), reverse=True)
-    return out
+    return [m for d in range(order + 1) for m in _compositions(d, 6)]
+
+
+def _kinematics(order: int, where: dict) -> np.ndarray:
+    """Taylor coefficients (monomials, 2) of the parameter-free rows phi' = p + (q sin phi + r cos phi) tan theta
+    and theta' = q cos phi - r sin phi to ``order``, from the series of sin, cos and tan (exact rationals, then
+    doubles): each product of one rate with powers of phi and theta is one monomial."""
+    import sympy as sp
+
+    x = sp.Symbol("x")
+    tan = sp.Poly(sp.series(sp.tan(x), x, 0, order + 1).removeO(), x)
+    t = [float(tan.coeff_monomial(x**j)) for j in range(order + 1)]
+    sin = [0.0 if k % 2 == 0 else (-1) ** (k // 2) / math.factorial(k) for k in range(order + 1)]
+    cos = [0.0 if k % 2 else (-1) ** (k // 2) / math.factorial(k) for k in range(order + 1)]
+    kin = np.zeros((len(where), 2))
+
+    def add(row, rate, i, j, c):  # c * rate * phi^i * theta^j, rate = index of p, q or r in y
+        if c and 1 + i + j <= order:
+            mon = [0] * 6
+            mon[1], mon[2], mon[rate] = i, j, 1
+            kin[where[tuple(mon)], row] += c
+
+    add(0, 3, 0, 0, 1.0)
+    for i in range(order + 1):
+        for j in range(order + 1):
+            add(0, 4, i, j, sin[i] * t[j])
+            add(0, 5, i, j, cos[i] * t[j])
+        add(1, 4, i, 0, cos[i])
+        add(1, 5, i, 0, -sin[i])
+    return kin
 
 
 class ParametricModel:
@@ -112,8 +148,6 @@ class ParametricModel:
         kinematic rows to ``order``; the numbers stay parameters."""
         import sympy as sp
 
-        from . import series
-
         numbers = ac.numbers()
         names = list(numbers)
         index = {n: i for i, n in enumerate(names)}
@@ -144,12 +178,7 @@ class ParametricModel:
         body = [f"    {printer.doprint(v)} = {printer.doprint(e)}".replace("numpy.", "") for v, e in reduced]
         body.append("    return [" + ", ".join(printer.doprint(e).replace("numpy.", "") for e in exprs) + "]")
         source = "def entries(a0, b2V, c2V, gV):\n" + "\n".join(body) + "\n"
-        # the kinematic rows phi', theta' have no parameter: their Taylor coefficients, once
-        kin = np.zeros((len(mons), 2))
-        for row, expr in enumerate((p + (q * sp.sin(phi) + r * sp.cos(phi)) * sp.tan(theta),
-                                    q * sp.cos(phi) - r * sp.sin(phi))):
-            for mon, c in sp.Poly(sp.Add(*series.taylor(expr, y, order)), *y).terms():
-                kin[where[mon], row] = float(c)
+        kin = _kinematics(order, where)
         return cls({"order": order, "aircraft": ac.name, "source_file": ac.source, "reading": ac.reading,
                     "names": names, "nominal": list(numbers.values()),
                     "validity": [ac.validity["alpha0_min"], ac.validity["alpha0_max"]],

@@ -1,6 +1,8 @@
-"""Rule analyse_theory: the paper's MTS, the exact third order and the fifth order against the continued
-branch (orders.csv, one column per order), p1 at the Hopf point three ways, the paper's error budget, the
-fifth-order prediction at every simulated angle (summary part) and its time history at the limit-cycle angle."""
+"""Rule analyse_theory: the paper's MTS and every order of the theory (and the Pade resummation) against the
+continued branch (orders.csv, one column per theory, and the convergence radius of the amplitude series at each
+point), p1 at the Hopf point three ways, the paper's error budget, the convergence limit, the fold of cycles of a
+subcritical onset, the fifth-order and the best order's prediction at every simulated angle (summary part) and
+the fifth-order time history at the limit-cycle angle."""
 import numpy as np
 
 from wingrock import aircraft, eom, models, predict, theory
@@ -17,26 +19,38 @@ def main(sm):
     cubic = eom.from_dict(read_json(sm.input.coefficients))
     hopf = read_json(sm.input.continuation)["continuation"]["hopf_deg"]
     branch = read_table(sm.input.branch)
-    # the orders cost ~0.2 s a point: evaluated on at most `points` branch points, evenly spaced in the branch
+    # evaluated on at most `points` branch points, evenly spaced along the branch and in its order from the Hopf
+    # point, so that the points past a fold of cycles follow the ones before it
     n = len(branch["alpha0_deg"])
     keep = np.unique(np.linspace(0, n - 1, min(n, sm.params.points)).round().astype(int)) if n else np.array([], int)
     a, reference = branch["alpha0_deg"][keep], branch["beta_amp"][keep]
-    order = np.argsort(a)
-    a, reference = a[order], reference[order]
-    # one predictor from the derived amplitude equations and one normal form per order serve every step below
+    legs = theory.branch_legs(a)
+    full_legs = theory.branch_legs(branch["alpha0_deg"])
+    turn = np.flatnonzero(full_legs)
+    continuation_fold = float(branch["alpha0_deg"][turn[0] - 1]) if turn.size else None
+    # one predictor from the derived amplitude equations and one Taylor expansion for every order serve every step
     predictor = predict.Predictor(ac, cubic, generated=read_json(sm.input.generated)["parameters"])
     forms = theory.normal_forms(ac)
-    amplitudes = theory.order_amplitudes(ac, cubic, a, predictor, forms)
-    summary = theory.theory_summary(ac, cubic, a, reference, hopf, amplitudes, predictor, forms)
-    log.info("p1 at the Hopf point %s; accuracy %s", summary["p1_hopf"],
-             {k: v for k, v in summary.items() if k in ("paper", *theory.ORDERS)})
+    amplitudes = theory.order_amplitudes(ac, cubic, a, predictor, forms, legs)
+    lo, hi = ac.validity["alpha0_min"], ac.validity["alpha0_max"]
+    side = None if hopf is None else (lo if forms["third_order"].normal_form(hopf) is not None
+                                      and forms["third_order"].normal_form(hopf).p1 > 0 else hi)
+    summary = theory.theory_summary(ac, cubic, a, reference, hopf, amplitudes, predictor, forms, legs,
+                                    fold_limit_deg=side, continuation_fold_deg=continuation_fold)
+    log.info("p1 at the Hopf point %s; accuracy %s; convergence %s; fold %s", summary["p1_hopf"],
+             {k: v for k, v in summary.items() if k in ("paper", *theory.ORDERS, *theory.RESUMMATION)},
+             summary["convergence"], summary["fold"])
+    best = forms[theory.BEST]
+    radius = theory.radius_along(best, a)
     with np.errstate(invalid="ignore", divide="ignore"):
-        write_table(sm.output.csv, {"alpha0_deg": a, "beta_amp_continuation": reference,
+        write_table(sm.output.csv, {"alpha0_deg": a, "beta_amp_continuation": reference, "leg": legs,
                                     **{f"beta_amp_{k}": v for k, v in amplitudes.items()},
-                                    **{f"relative_error_{k}": v / reference - 1 for k, v in amplitudes.items()}})
+                                    **{f"relative_error_{k}": v / reference - 1 for k, v in amplitudes.items()},
+                                    "convergence_radius_beta_amp": radius})
     fifth = forms["fifth_order"]
     placed = read_json(sm.input.analysis)["angles"]
-    write_json({"theory": summary, "cases": {angle_key(x): {"analytic_fifth_order": fifth.steady(x)}
+    write_json({"theory": summary, "cases": {angle_key(x): {"analytic_fifth_order": fifth.steady(x),
+                                                            "analytic_best_order": best.steady(x)}
                                              for x in placed["cases_deg"]}}, sm.output.summary)
     # the fifth-order history at the limit-cycle angle (Fig. 6), from the simulations' initial state
     alpha0, sim = placed["limit_cycle_deg"], sm.params.simulation
