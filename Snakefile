@@ -13,6 +13,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/continuation.smk"
 include: "workflow/rules/summary.smk"
 include: "workflow/rules/study.smk"
+include: "workflow/rules/ensemble.smk"
 include: "workflow/rules/notebooks.smk"
 
 

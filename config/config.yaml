@@ -74,3 +74,18 @@ study:
     chunk_rows: 1024
     # Uncertainties added to (or replacing) the data file's [uncertainty] section: {name: "10 % normal"}.
     parameters: {}
+
+# The ensemble of readings (target `ensemble`, wingrock.ensemble): every combination of the candidates the data
+# file's [candidates] section declares. A member is consistent with the paper when its onset lies within
+# onset_tolerance_deg of onset_deg, it is stable (Re lambda_DR < 0) at stable_deg and shows wing rock
+# (Re lambda_DR > 0 with a stable fifth-order cycle) at wing_rock_deg; the amplitudes are taken at
+# amplitudes_deg (the [stated] limit-cycle angle). `stated`: the data file's [stated] value.
+ensemble:
+  onset_tolerance_deg: 0.05
+  onset_deg: stated
+  stable_deg: stated
+  wing_rock_deg: stated
+  amplitudes_deg: stated
+  # linear classes per scan_ensemble job; evaluate_ensemble jobs for the nonlinear results
+  chunk_classes: 60000
+  member_chunks: 2

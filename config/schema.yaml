@@ -107,10 +107,26 @@ properties:
             additionalProperties: {type: string}
         required: [samples, seed, chunk_rows, parameters]
     required: [limit_cycle_deg, map, uncertainty]
+  ensemble:
+    type: object
+    additionalProperties: false
+    properties:
+      onset_tolerance_deg: {type: number, exclusiveMinimum: 0, maximum: 20}
+      onset_deg: {$ref: "#/$defs/angle_or_stated"}
+      stable_deg: {$ref: "#/$defs/angle_or_stated"}
+      wing_rock_deg: {$ref: "#/$defs/angle_or_stated"}
+      amplitudes_deg: {$ref: "#/$defs/angle_or_stated"}
+      chunk_classes: {type: integer, minimum: 1}
+      member_chunks: {type: integer, minimum: 1, maximum: 1000}
+    required: [onset_tolerance_deg, onset_deg, stable_deg, wing_rock_deg, amplitudes_deg, chunk_classes, member_chunks]
 required: [aircraft, reading, readings, kinematics, alpha0_grid, figure_angles, cases_deg, simulation, continuation,
-           theory, study]
+           theory, study, ensemble]
 $defs:
   angle: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90}
+  angle_or_stated:
+    oneOf:
+      - const: stated
+      - {$ref: "#/$defs/angle"}
   angle_or_auto:
     oneOf:
       - const: auto

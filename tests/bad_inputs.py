@@ -74,7 +74,7 @@ CASES = [
     _data("non_numeric_scalar", "\nb = 12 m\n", "\nb = twelve m\n", "b is not a number ('twelve')"),
     _data("unknown_section", "\n[C_n]\n", "\n[C_x]\n",
           "unknown section (known: aircraft, readings, inertia, geometry, flight, validity, stated, C_l, C_m, C_n, "
-          "uncertainty) ([C_x])"),
+          "uncertainty, candidates) ([C_x])"),
     _data("unknown_uncertain_number", "C_l:p[L3] = 10 % normal", "C_l:q[L3] = 10 % normal",
           "uncertainty of an unknown number (a scalar such as Ixx, or a term named <moment>:<monomial>[<id>]; did "
           "you mean C_l:p[L3]?) (C_l:q[L3])"),
@@ -89,7 +89,25 @@ CASES = [
     _data("absurd_density", "rho = 1.225 kg/m^3", "rho = 1225 kg/m^3",
           "rho must lie in the plausible range 0.01 < rho < 2 kg/m^3 (1225)"),
     _data("undeclared_reading_tag", '0.05           r                  -    *', '0.05           r                  -    R3',
-          "reading not declared in [readings] (R1, R2) ('R3')"),
+          "neither a reading of [readings] (R1, R2) nor a candidate of [candidates] ('R3')"),
+    # --- the [candidates] section: the ensemble of readings --------------------------------------------------
+    _data("candidate_of_an_unknown_term_id", "N10     N10b     -3.19 (beta^2 p + a0^2 r): the o an alpha0",
+          "N10     N10b     -3.19 (beta^2 p + a0^2 r): the o an alpha0\nN11     N11a     a term that is not there",
+          "unknown term id: no term of [C_l], [C_m], [C_n] carries it (N11)",
+          line=_line("N10     N10b     -3.19 (beta^2 p + a0^2 r): the o an alpha0") + 1),
+    _data("candidate_breaks_parity", '0.236          alpha*beta         L9   L9b', '0.236          alpha*beta^2       L9   L9b',
+          "symmetry violation: C_l must be odd in (beta, betadot, p, r), but the term has lateral degree 2 "
+          "(0.236 alpha*beta^2)"),
+    _data("reading_picks_undeclared_candidate", "R1 = L1a L2a L3a L4a L5p++- ", "R1 = L1a L2a L3a L4a L5p++x ",
+          "R1 picks a candidate that is not declared in [candidates] ('L5p++x')"),
+    _data("reading_picks_two_candidates_of_one_id", "R2 = L1b L2b ", "R2 = L1b L1c L2b ",
+          "R2 picks two candidates of L1 (L1b, L1c)"),
+    _data("term_tagged_with_a_candidate_of_another_id", "-0.011         beta               L6   L6a",
+          "-0.011         beta               L6   L2a",
+          "candidate L2a is declared for L2 (line {0}), not for this term's id L6 ('L2a')".format(
+              _line("L2      L2a      -0.08 beta"))),
+    _data("candidate_label_declared_twice", "L2      L2b      -0.08 betadot", "L2      L2a      -0.08 betadot",
+          "candidate L2a declared twice (first on line {0}) ('L2a')".format(_line("L2      L2a      -0.08 beta"))),
     _data("validity_reversed", "alpha0_min = 20 deg", "alpha0_min = 45 deg", "alpha0_max must exceed alpha0_min ([45, 40] deg)",
           line=_line("alpha0_max = 40 deg")),
     _data("validity_outside_0_90", "alpha0_max = 40 deg", "alpha0_max = 95 deg",
@@ -168,6 +186,8 @@ CASES = [
              configfile="study:\n  uncertainty:\n    parameters:\n      Ixz: 3.25e8 normal\n"),
     BadInput("config_study_angle_outside_validity", f"{{configfile}}:2: config key 'study.limit_cycle_deg': 41.0 deg "
              f"{VALIDITY}", configfile="study:\n  limit_cycle_deg: 41.0\n"),
+    BadInput("config_ensemble_angle_outside_validity", f"{{configfile}}:2: config key 'ensemble.wing_rock_deg': 45.0 "
+             f"deg {VALIDITY}", configfile="ensemble:\n  wing_rock_deg: 45.0\n"),
     # --- --config key=value on the command line --------------------------------------------------------------
     BadInput("cli_unknown_reading", f"--config reading=R9: config key 'reading': reading 'R9' is not declared in "
              f"{SHIPPED} [readings] (declared: R1, R2)", config=("reading=R9",)),

@@ -28,7 +28,8 @@ from .errors import InputError
 
 __all__ = ["SYMBOLS", "LATERAL", "MOMENT_PARITY", "SCALARS", "STATED", "RANGES", "MAX_COEFFICIENT",
            "END_MARKER", "MODEL_SCALARS", "UNCERTAINTY", "DISTRIBUTIONS", "AircraftDataError", "Term", "Aircraft",
-           "UNCERTAINTY_SIGMAS", "parse_uncertainty", "plausible_range", "suggest_number", "parse", "load"]
+           "UNCERTAINTY_SIGMAS", "CANDIDATES", "Candidate", "Candidates", "parse_uncertainty", "plausible_range",
+           "suggest_number", "parse", "candidates", "load"]
 
 #: Symbols a monomial may use (the rates are non-dimensional: p b/2V, q c/2V, ...).
 SYMBOLS = ("a0", "alpha", "alphadot", "beta", "betadot", "p", "q", "r")
@@ -85,6 +86,11 @@ UNCERTAINTY = "uncertainty"
 #: The distributions an uncertainty may have.
 DISTRIBUTIONS = ("normal", "uniform")
 _FACTOR = re.compile(r"^([A-Za-z_][A-Za-z_0-9]*)(?:\^(.+))?$")
+#: The optional section that declares every candidate reading of each garbled term id
+#: (``<id>  <label>  <reason>``) and which candidate each named reading picks (``R1 = L1a L2a ...``).
+CANDIDATES = "candidates"
+_LABEL = re.compile(r"^[A-Za-z0-9_+\-]+$")
+_PICKS = re.compile(r"^([A-Za-z0-9_]+)\s*=(.*)$")
 
 
 class AircraftDataError(InputError):
@@ -186,6 +192,52 @@ class Aircraft:
         syms = symbols or {s: sp.Symbol(s) for s in SYMBOLS}
         return sp.Add(*[sp.Rational(repr(t.coefficient)) * sp.Mul(*[syms[s] ** k for s, k in t.powers.items()])
                         for t in self.moments[moment]])
+
+
+@dataclass
+class Candidate:
+    """One candidate reading of a garbled term id: its label, the reason for it, and the terms it adds to the
+    terms every candidate of the id shares (``terms``: (moment, coefficient, monomial, line); none for a
+    candidate that reads the glyphs as no term)."""
+
+    id: str
+    label: str
+    reason: str
+    line: int
+    terms: list[tuple[str, float, str, int]] = field(default_factory=list)
+
+
+@dataclass
+class Candidates:
+    """The ensemble of readings a data file declares: for each garbled id with declared candidates
+    (``ids``, file order) the list of its candidates; a member of the ensemble picks one candidate per id, so
+    there are ``size`` members (the product of the counts). ``picks``: the candidate each named reading
+    picks ({reading: {id: label}}). ``union``: an aircraft whose moments hold every term of every candidate
+    and the terms all members share (the default reading's terms of the ids without candidates), each under a
+    unique name (:meth:`Aircraft.term_names`); ``shared``: the lines of the union's terms in every member."""
+
+    source: str
+    ids: list[str]
+    candidates: dict[str, list[Candidate]]
+    picks: dict[str, dict[str, str]]
+    union: "Aircraft"
+    shared: list[int]
+
+    @property
+    def counts(self) -> list[int]:
+        return [len(self.candidates[i]) for i in self.ids]
+
+    @property
+    def size(self) -> int:
+        return math.prod(self.counts)
+
+    def compact(self) -> dict[str, list[list[tuple[str, float, str]]]]:
+        """{id: [[(moment, coefficient, monomial), ...] per candidate]}: every combination, compactly."""
+        return {i: [[t[:3] for t in c.terms] for c in self.candidates[i]] for i in self.ids}
+
+    def choice(self, reading: str) -> list[int]:
+        """The candidate index per id of a named reading."""
+        return [[c.label for c in self.candidates[i]].index(self.picks[reading][i]) for i in self.ids]
 
 
 def parse_uncertainty(text: str) -> dict:
@@ -335,8 +387,21 @@ def parse(path: str | os.PathLike, reading: str | None = None) -> Aircraft:
     non-finite or implausible value or coefficient (:data:`RANGES`, :data:`MAX_COEFFICIENT`), a wrong
     unit, a missing field, a term of the wrong parity (C_l, C_n must be odd and C_m even in beta,
     betadot, p, r), an undeclared or unknown reading, Ixx*Izz <= Ixz^2, a stated angle outside the
-    validity range or an incomplete stated initial attitude.
+    validity range or an incomplete stated initial attitude; and in a ``[candidates]`` section an unknown
+    term id, a malformed or repeated label, a term tagged with a candidate of another id (or, for an id with
+    candidates, with a reading), a reading that picks an undeclared candidate, none or two of one id.
     """
+    return _read(path, reading)[0]
+
+
+def candidates(path: str | os.PathLike) -> Candidates | None:
+    """The ensemble of readings declared in the data file's ``[candidates]`` section (validated as
+    :func:`parse` validates the file), or None when the file declares none."""
+    return _read(path, None)[1]
+
+
+def _read(path, reading):
+    """(Aircraft of ``reading``, Candidates or None) of a data file, validated."""
     path = Path(path)
     lines = _read_lines(path)
     texts: dict[str, dict[str, str]] = {s: {} for s in _TEXT_SECTIONS}
@@ -344,6 +409,9 @@ def parse(path: str | os.PathLike, reading: str | None = None) -> Aircraft:
     seen_at: dict[str, int] = {}  # "section.name" -> line
     terms: dict[str, list[tuple[Term, str]]] = {m: [] for m in MOMENT_PARITY}
     declared_uncertainty: dict[str, dict] = {}
+    declared: dict[str, Candidate] = {}            # label -> candidate
+    pick_lines: dict[str, tuple[list[str], int]] = {}   # reading -> (labels, line)
+    candidates_at = 0
     section = end = None
     for n, full in enumerate(lines, start=1):
         body = _strip_comment(full).strip()
@@ -357,13 +425,18 @@ def parse(path: str | os.PathLike, reading: str | None = None) -> Aircraft:
             if not body.endswith("]"):
                 raise AircraftDataError(path, n, "malformed section header", repr(body))
             section = body[1:-1].strip()
-            if section not in texts and section not in scalars and section not in terms and section != UNCERTAINTY:
-                known = ", ".join((*_TEXT_SECTIONS, *_FIELDS, *MOMENT_PARITY, UNCERTAINTY))
+            if section not in texts and section not in scalars and section not in terms and \
+                    section not in (UNCERTAINTY, CANDIDATES):
+                known = ", ".join((*_TEXT_SECTIONS, *_FIELDS, *MOMENT_PARITY, UNCERTAINTY, CANDIDATES))
                 raise AircraftDataError(path, n, f"unknown section (known: {known})", f"[{section}]")
+            if section == CANDIDATES:
+                candidates_at = candidates_at or n
         elif section is None:
             raise AircraftDataError(path, n, "line outside any [section]", repr(body))
         elif section in terms:
             terms[section].append(_term(section, body, path, n))
+        elif section == CANDIDATES:
+            _candidate_line(body, path, n, declared, pick_lines)
         elif section == UNCERTAINTY:
             name, _, value = body.partition("=")
             name = name.strip()
@@ -409,20 +482,39 @@ def parse(path: str | os.PathLike, reading: str | None = None) -> Aircraft:
     if reading not in readings:
         raise AircraftDataError(path, 0, f"unknown reading (declared: {', '.join(readings)})", repr(reading))
 
-    moments: dict[str, list[Term]] = {}
+    with_candidates = {c.id for c in declared.values()}
     for moment, rows in terms.items():
         if not rows:
             raise AircraftDataError(path, 0, f"missing section [{moment}] (or it has no terms)")
         for term, tags in rows:
             members = list(readings) if tags == "*" else tags.split(",")
             for tag in members:
-                if tag not in readings:
-                    raise AircraftDataError(
-                        path, term.line, f"reading not declared in [readings] ({', '.join(readings)})", repr(tag))
-        moments[moment] = [term for term, tags in rows if tags == "*" or reading in tags.split(",")]
+                if tag in declared:
+                    if declared[tag].id != term.id:
+                        raise AircraftDataError(path, term.line, f"candidate {tag} is declared for {declared[tag].id} "
+                                                f"(line {declared[tag].line}), not for this term's id {term.id}", repr(tag))
+                elif tag not in readings:
+                    what = (f"reading not declared in [readings] ({', '.join(readings)})" if not declared else
+                            f"neither a reading of [readings] ({', '.join(readings)}) nor a candidate of [{CANDIDATES}]")
+                    raise AircraftDataError(path, term.line, what, repr(tag))
+                elif term.id in with_candidates and tags != "*":
+                    raise AircraftDataError(path, term.line, f"{term.id} has declared candidates: tag its terms with "
+                                            "them (or '*' for a term every candidate has), not with a reading", repr(tag))
+    ids_used = {t.id for rows in terms.values() for t, _ in rows}
+    for c in declared.values():
+        if c.id not in ids_used:
+            raise AircraftDataError(path, c.line, "unknown term id: no term of [C_l], [C_m], [C_n] carries it", c.id)
+    picks = _picks(path, declared, pick_lines, readings, candidates_at)
+
+    def belongs(tags, r):
+        if tags == "*":
+            return True
+        return any(tag == r or tag in picks.get(r, {}).values() for tag in tags.split(","))
+
+    moments = {moment: [t for t, tags in rows if belongs(tags, reading)] for moment, rows in terms.items()}
     known = set(MODEL_SCALARS)
     for r in readings:  # a declared uncertainty names a number of some reading of the file
-        member = {m: [t for t, tags in rows if tags == "*" or r in tags.split(",")] for m, rows in terms.items()}
+        member = {m: [t for t, tags in rows if belongs(tags, r)] for m, rows in terms.items()}
         known |= {name for names in _term_names(member).values() for name in names}
     for name, entry in declared_uncertainty.items():
         if name not in known:
@@ -451,8 +543,94 @@ def parse(path: str | os.PathLike, reading: str | None = None) -> Aircraft:
     if given and len(given) < len(_INITIAL):
         raise AircraftDataError(path, seen_at[f"stated.{given[0]}"], "the stated initial attitude needs "
                                 f"{', '.join(_INITIAL)} together", f"missing {', '.join(sorted(set(_INITIAL) - set(given)))}")
-    return Aircraft(str(path), reading, texts["aircraft"]["name"], dict(readings), inertia, scalars["geometry"],
-                    scalars["flight"], scalars["validity"], dict(stated), moments, uncertainty)
+    ac = Aircraft(str(path), reading, texts["aircraft"]["name"], dict(readings), inertia, scalars["geometry"],
+                  scalars["flight"], scalars["validity"], dict(stated), moments, uncertainty)
+    if not declared:
+        return ac, None
+    # the ensemble: each candidate's own terms; every member has the '*' terms and the default reading's
+    # terms of the ids without candidates
+    default = next(iter(readings))
+    by_id: dict[str, list[Candidate]] = {}
+    for c in declared.values():
+        by_id.setdefault(c.id, []).append(c)
+    union, shared = {}, []
+    for moment, rows in terms.items():
+        union[moment] = []
+        for t, tags in rows:
+            if t.id in with_candidates and tags != "*":
+                for tag in tags.split(","):
+                    declared[tag].terms.append((moment, t.coefficient, t.monomial, t.line))
+            elif belongs(tags, default):
+                shared.append(t.line)
+            else:
+                continue
+            union[moment].append(t)
+    ids = list(by_id)
+    whole = Aircraft(str(path), "union", ac.name, dict(readings), inertia, scalars["geometry"], scalars["flight"],
+                     scalars["validity"], dict(stated), union, {})
+    return ac, Candidates(str(path), ids, {i: by_id[i] for i in ids}, picks, whole, shared)
+
+
+def _candidate_line(body, path, n, declared, pick_lines):
+    """A line of [candidates]: ``<id> <label> <reason>`` declares a candidate, ``<reading> = <label> ...``
+    names the candidate a reading picks for each id."""
+    m = _PICKS.match(body)
+    if m:
+        name, labels = m.group(1), m.group(2).split()
+        if not labels:
+            raise AircraftDataError(path, n, "expected '<reading> = <label> <label> ...'", repr(body))
+        if name in pick_lines:
+            raise AircraftDataError(path, n, f"the picks of {name} given twice (first on line "
+                                             f"{pick_lines[name][1]})", repr(body))
+        pick_lines[name] = (labels, n)
+        return
+    fields = body.split(None, 2)
+    if len(fields) < 3:
+        raise AircraftDataError(path, n, "a candidate needs '<id> <label> <reason>' (or '<reading> = <label> ...')",
+                                repr(body))
+    tid, label, reason = fields
+    if not _LABEL.match(label):
+        raise AircraftDataError(path, n, "a candidate label is letters, digits, '_', '+' and '-'", repr(label))
+    if label in declared:
+        raise AircraftDataError(path, n, f"candidate {label} declared twice (first on line {declared[label].line})",
+                                repr(label))
+    declared[label] = Candidate(tid, label, reason.strip().strip('"'), n)
+
+
+def _picks(path, declared, pick_lines, readings, candidates_at):
+    """{reading: {id: label}}: each named reading picks exactly one declared candidate of every id."""
+    if not declared:
+        if pick_lines:
+            name, (_, line) = next(iter(pick_lines.items()))
+            raise AircraftDataError(path, line, "picks without any declared candidate", name)
+        return {}
+    ids = list(dict.fromkeys(c.id for c in declared.values()))
+    out = {}
+    for name, (labels, line) in pick_lines.items():
+        if name not in readings:
+            raise AircraftDataError(path, line, f"picks of a reading not declared in [readings] "
+                                                f"({', '.join(readings)})", repr(name))
+        chosen: dict[str, str] = {}
+        for label in labels:
+            if label not in declared:
+                raise AircraftDataError(path, line, f"{name} picks a candidate that is not declared in "
+                                                    f"[{CANDIDATES}]", repr(label))
+            tid = declared[label].id
+            if tid in chosen:
+                raise AircraftDataError(path, line, f"{name} picks two candidates of {tid}",
+                                        f"{chosen[tid]}, {label}")
+            chosen[tid] = label
+        missing = [i for i in ids if i not in chosen]
+        if missing:
+            raise AircraftDataError(path, line, f"{name} picks no candidate of {', '.join(missing)}", repr(name))
+        out[name] = chosen
+    for name in readings:
+        if name not in out:
+            raise AircraftDataError(path, candidates_at, f"reading {name} picks no candidates: add "
+                                                         f"'{name} = <label> ...' to [{CANDIDATES}]", repr(name))
+    return out
+
+
 
 
 def _strip_comment(line: str) -> str:

@@ -27,7 +27,8 @@ __all__ = ["ANGLE_KEYS", "ONE_DECIMAL_KEYS", "PATH_KEYS", "ORDERED_KEYS", "CHECK
 #: value, else ``auto``) is skipped here and left to the schema (wingrock.angles places it inside the range).
 FIGURE_ANGLE_KEYS = tuple(("figure_angles", k) for k in ("stable_deg", "unstable_deg", "limit_cycle_deg"))
 ANGLE_KEYS = (("cases_deg",), *FIGURE_ANGLE_KEYS, ("continuation", "sweep_deg"), ("continuation", "orbit_range_deg"),
-              ("alpha0_grid", "start_deg"), ("alpha0_grid", "stop_deg"), ("study", "limit_cycle_deg"))
+              ("alpha0_grid", "start_deg"), ("alpha0_grid", "stop_deg"), ("study", "limit_cycle_deg"),
+              *(("ensemble", k) for k in ("onset_deg", "stable_deg", "wing_rock_deg", "amplitudes_deg")))
 #: Angles that name result files and summary keys with one decimal, so may not carry more.
 ONE_DECIMAL_KEYS = (("cases_deg",), *FIGURE_ANGLE_KEYS, ("continuation", "sweep_deg"))
 #: Paths of input files that must exist.

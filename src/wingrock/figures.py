@@ -580,3 +580,45 @@ def fig_uncertainty(samples, summary):
                         for k, p in sorted(probability.items(), key=lambda kp: (-kp[1]["p"], kp[0])) if p["p"] > 0)
     fig.suptitle(f"Uncertainty study: {summary.get('samples', 0)} samples" + (f" ({regimes})" if regimes else ""))
     return fig, out
+
+
+def fig_readings(onsets, members, summary):
+    """Beyond the paper: every reading of the garbled appendix. Left: histogram of the onset of every member
+    (``onsets``: ensemble/onsets.csv, one row per linear class weighted by its members) over the validity
+    range, with the consistent band (stated onset +- tolerance) shaded and the count without an onset stated.
+    Right: the fifth-order beta amplitude at the limit-cycle angle of the consistent members (``members``:
+    ensemble/members.csv) against their onset, with the named readings (``summary``: ensemble/summary.json)
+    marked. Returns the figure and the plotted data (the consistent members)."""
+    crit = summary["criteria"]
+    onset = np.asarray(onsets["onset_deg"], dtype=float)
+    size = np.asarray(onsets["size"], dtype=float)
+    has = np.isfinite(onset)
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10.0, 4.2))
+    lo, hi = (float(np.nanmin(onset)) if has.any() else 20.0), (float(np.nanmax(onset)) if has.any() else 40.0)
+    left.hist(onset[has], bins=np.linspace(lo, hi, 81), weights=size[has], color="C0", alpha=0.8,
+              label="members with an onset")
+    band = (crit["onset_deg"] - crit["onset_tolerance_deg"], crit["onset_deg"] + crit["onset_tolerance_deg"])
+    left.axvspan(*band, color="C3", alpha=0.3, label=f"stated onset +- {crit['onset_tolerance_deg']:g} deg")
+    left.set_xlabel(r"onset $\alpha_0^*$ (deg)")
+    left.set_ylabel("members")
+    left.set_title(f"{summary['members']} members, {summary['members_without_onset']} without an onset")
+    left.legend(loc="upper left", fontsize=8)
+    ok = np.asarray(members["consistent"], dtype=float) > 0
+    amp = np.asarray(members["beta_amp"], dtype=float)
+    mon = np.asarray(members["onset_deg"], dtype=float)
+    shown = ok & np.isfinite(amp)
+    right.plot(mon[shown], amp[shown], "o", ms=3, color="C0", alpha=0.6,
+               label=f"consistent members ({int(ok.sum())}; {int((ok & ~np.isfinite(amp)).sum())} without a cycle)")
+    for k, (name, r) in enumerate(summary["readings"].items()):
+        if r["beta_amp"] is not None:
+            right.plot(r["onset_deg"], r["beta_amp"], "*", ms=13, color=f"C{k + 1}", mec="k", mew=0.6,
+                       label=f"{name}" + ("" if r["consistent"] else " (not consistent)"))
+        else:
+            right.axvline(r["onset_deg"], color=f"C{k + 1}", ls="--", lw=1.0,
+                          label=f"{name}: no stable fifth-order cycle at {crit['limit_cycle_deg']:g} deg")
+    right.axvspan(*band, color="C3", alpha=0.12)
+    right.set_xlabel(r"onset $\alpha_0^*$ (deg)")
+    right.set_ylabel(rf"fifth-order $\beta$ amplitude at {crit['limit_cycle_deg']:g} deg (rad)")
+    right.legend(loc="best", fontsize=8)
+    table = {"member": np.asarray(members["member"])[ok], "onset_deg": mon[ok], "beta_amp": amp[ok]}
+    return fig, table

@@ -13,7 +13,7 @@ import numpy as np
 import sympy as sp
 
 from . import eom
-from .regime import first_up
+from .regime import N_SCAN, first_up
 
 
 def jacobian_function(cubic: eom.CubicModel):
@@ -21,8 +21,6 @@ def jacobian_function(cubic: eom.CubicModel):
     return sp.lambdify(eom.a0, cubic.jacobian(), "numpy", docstring_limit=0)  # no printed docstring
 
 
-#: Points of the scan that brackets sign changes before brentq refines them.
-N_SCAN = 81
 
 
 def crossings(f, lo: float, hi: float, n_scan: int = N_SCAN) -> list[dict]:

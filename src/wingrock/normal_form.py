@@ -60,8 +60,6 @@ from dataclasses import dataclass, field as _field
 from functools import lru_cache
 
 import numpy as np
-import scipy.linalg
-import sympy as sp
 
 __all__ = ["ORDER", "RESONANCE_TOLERANCE", "STABILITY_MARGIN", "PHASE_SAMPLES", "ReductionError",
            "PolynomialField", "NormalForm", "NormalFormTangent", "waves", "hopf_normal_form",
@@ -97,6 +95,8 @@ class PolynomialField:
     def from_sympy(cls, rhs, states) -> "PolynomialField":
         """From sympy expressions polynomial in ``states`` with numeric coefficients."""
         states = list(states)
+        import sympy as sp  # here: the numeric reductions (parameter studies) run without sympy
+
         rhs = [sp.sympify(e) for e in rhs]
         if len(rhs) != len(states):
             raise ReductionError(f"{len(rhs)} right-hand sides for {len(states)} states")
@@ -242,6 +242,8 @@ def _powers_cached(key: bytes, shape: tuple, order: int) -> _Powers:
 
 
 def _critical_pair(A, omega_guess):
+    import scipy.linalg  # here: importing the engine (e.g. for the Snakefile's plans) loads no scipy
+
     lam_all, vl, vr = scipy.linalg.eig(A, left=True, right=True)
     upper = np.where(lam_all.imag > 1e-9 * max(1.0, np.abs(lam_all).max()))[0]
     if len(upper) == 0:

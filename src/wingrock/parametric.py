@@ -39,7 +39,7 @@ import numpy as np
 
 from . import normal_form
 from .aircraft import MODEL_SCALARS, Aircraft
-from .linear import N_SCAN
+from .regime import N_SCAN
 
 __all__ = ["LATERAL", "ORDER", "ONSET_XTOL_DEG", "COMPLEX_STEP", "ParametricModel", "Onsets", "onsets",
            "reduction", "Variant", "evaluate", "sensitivities"]

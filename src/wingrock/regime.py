@@ -12,7 +12,11 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["REGIMES", "first_up", "runs", "longest_run", "classify"]
+#: Points of the scan that brackets sign changes before brentq refines them (wingrock.linear.crossings, the
+#: parameter studies' onsets).
+N_SCAN = 81
+
+__all__ = ["REGIMES", "N_SCAN", "first_up", "runs", "longest_run", "classify"]
 
 #: Regimes written to summary.json under "regime".
 REGIMES = ("supercritical", "subcritical", "no_onset", "several_onsets", "no_dutch_roll")

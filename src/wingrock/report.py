@@ -338,3 +338,62 @@ def study_markdown(sensitivity: dict, stability_map: dict, uncertainty: dict) ->
                               [(f"`{e['name']}`", f"{a:.3f} +- {da:.2g}", f"{b:.3f} +- {db:.2g}") for e, a, da, b, db
                                in zip(u["uncertain"], s["S1"], s["S1_se"], s["ST"], s["ST_se"])]) + [""]
     return "\n".join(out)
+
+
+def ensemble_report(s: dict) -> str:
+    """ensemble/report.md: the ensemble of readings of a data file's garbled terms (wingrock.ensemble.summarise)
+    for a reader: the counts, the criteria, the spreads over the consistent members, the named readings, the
+    extremes of the beta amplitude and the id that moves each result most."""
+    results = s["results"]
+    c = s["criteria"]
+    product = " x ".join(str(n) for n in s["candidates"].values())
+    out = ["# Every reading of the garbled data", "",
+           f"Source: `{s['source']}`. Each garbled term id declares its candidate readings ([candidates]); a member "
+           f"picks one per id: {product} = **{s['members']}** members, in {s['linear_classes']} distinct linear "
+           "readings (the linear results depend on the linear terms only).", "",
+           "A member is consistent with the paper when its onset (first - to + crossing of Re lambda_DR) lies within "
+           f"{c['onset_tolerance_deg']:g} deg of {c['onset_deg']:g} deg, it is stable at {c['stable_deg']:g} deg "
+           f"(Re lambda_DR < 0) and shows wing rock at {c['wing_rock_deg']:g} deg (Re lambda_DR > 0 with a stable "
+           f"fifth-order limit cycle). Amplitudes and the pitch offset are the fifth order's at "
+           f"{c['limit_cycle_deg']:g} deg.", "",
+           *markdown_table(("members", "count"), [
+               ("all", s["members"]),
+               ("without an onset in the validity range", s["members_without_onset"]),
+               ("onset within the tolerance", s["members_with_onset_within_tolerance"]),
+               ("passing the linear criteria (onset, stable, Re lambda_DR > 0 at the wing-rock angle)",
+                s["linear_consistent_members"]),
+               ("consistent (also a stable fifth-order cycle at the wing-rock angle)", s["consistent_members"]),
+               ("consistent, but no stable fifth-order cycle at the limit-cycle angle",
+                s["consistent_without_cycle_at_limit_cycle_angle"])]), "",
+           "## Spread over the consistent members", ""]
+    rows = []
+    for k, what in results.items():
+        sp = s["spreads"][k]
+        most = s["most_influential"][k]
+        rows.append((what, *(("n/a",) * 4 if sp is None else (_fmt(sp["min"]), _fmt(sp["median"]), _fmt(sp["max"]),
+                                                               sp["count"])),
+                     f"{most['variance_share'] or 'n/a'} ({_fmt(most['share'], '.2f')})",
+                     f"{most['one_at_a_time'] or 'n/a'} ({_fmt(most['one_at_a_time_range'])})"))
+    out += markdown_table(("result", "min", "median", "max", "members", "largest variance share",
+                           f"largest one-at-a-time range (others at {s['default_reading']})"), rows)
+    out += ["", "## The named readings", ""]
+    out += markdown_table(("reading", "consistent", "onset (deg)", "p1", "beta amp", "roll amp", "pitch offset",
+                           "regime", "picks"), [
+        (name, "yes" if r["consistent"] else "no", _fmt(r["onset_deg"], ".4f"), _fmt(r["p1"]), _fmt(r["beta_amp"]),
+         _fmt(r["phi_amp"]), _fmt(r["theta_mean"]), r["regime"], f"`{r['labels']}`")
+        for name, r in s["readings"].items()])
+    if s.get("extremes"):
+        out += ["", "## Extremes of the beta amplitude among the consistent members", ""]
+        out += markdown_table(("member", "beta amp", "roll amp", "pitch offset", "onset (deg)", "p1", "picks"), [
+            (key.replace("_", " "), _fmt(r["beta_amp"]), _fmt(r["phi_amp"]), _fmt(r["theta_mean"]),
+             _fmt(r["onset_deg"], ".4f"), _fmt(r["p1"]), f"`{r['labels']}`") for key, r in s["extremes"].items()])
+    out += ["", f"## Each garbled id, one at a time (the others at {s['default_reading']})", "",
+            "The range of each result over the id's candidates, and the share of its variance over the consistent "
+            "members that the id's candidate explains (eta^2).", ""]
+    rows = []
+    for i, e in s["one_at_a_time"].items():
+        rows.append((i, s["candidates"][i], ", ".join(e["consistent"]) or "none",
+                     *(f"{_fmt(e[k]['range'])} / {_fmt(s['variance_shares'][k].get(i), '.2f')}" for k in results)))
+    out += markdown_table(("id", "candidates", "consistent candidates", *[f"{k}: range / share" for k in results]),
+                          rows)
+    return "\n".join(out) + "\n"

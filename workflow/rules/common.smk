@@ -90,3 +90,9 @@ STUDY_FIGURES = {
                            "hopf_curve_csv": f"{STUDY}/hopf_curve.csv", "map_json": f"{STUDY}/map.json"}},
     "fig_uncertainty": {"inputs": {"samples_csv": f"{STUDY}/samples.csv", "uncertainty_json": f"{STUDY}/uncertainty.json"}},
 }
+# The figure of the ensemble of readings that only the target `ensemble` draws (workflow/rules/ensemble.smk).
+ENS = f"{RES}/ensemble"
+ENSEMBLE_FIGURES = {
+    "fig_readings": {"inputs": {"onsets_csv": f"{ENS}/onsets.csv", "members_csv": f"{ENS}/members.csv",
+                                "summary_json": f"{ENS}/summary.json"}},
+}

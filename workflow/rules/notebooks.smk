@@ -20,7 +20,7 @@ def _notebook_parameters(name, extra):
     return parameters
 
 
-for _name, _spec in {**FIGURE_NOTEBOOKS, **STUDY_FIGURES}.items():
+for _name, _spec in {**FIGURE_NOTEBOOKS, **STUDY_FIGURES, **ENSEMBLE_FIGURES}.items():
 
     rule:
         name:

@@ -1,0 +1,72 @@
+"""Benchmark the ensemble of readings: members per second of the linear filter and of the full evaluation.
+
+    python benchmarks/bench_ensemble.py [out.json] [--aircraft data/generic_fighter.txt] [--classes 4096]
+        [--members 40]
+
+CPU time (``time.process_time``) in one process, on the union's parametric model of the data file's declared
+candidates (:mod:`wingrock.ensemble`):
+
+* ``linear filter``: :func:`wingrock.ensemble.scan_classes` on ``--classes`` linear classes (onset on the
+  81-point scan, refined, and Re lambda_DR at the stable and wing-rock angles), per class and per member (a
+  class stands for all its members);
+* ``full evaluation``: :func:`wingrock.ensemble.evaluate_members` (exact onset, p1, regime, the fifth-order
+  cycles at the wing-rock and limit-cycle angles) of ``--members`` members;
+* the estimate of the whole ensemble on one core: every class through the filter, plus the full evaluation of
+  the members of the classes the sample passed, scaled.
+
+Prints a Markdown table and writes JSON to ``out.json`` (default ``results/bench_ensemble.json``).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from wingrock import aircraft, ensemble, parametric
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("out", nargs="?", default="results/bench_ensemble.json")
+    ap.add_argument("--aircraft", default="data/generic_fighter.txt")
+    ap.add_argument("--classes", type=int, default=4096)
+    ap.add_argument("--members", type=int, default=40)
+    args = ap.parse_args(argv)
+    cands = aircraft.candidates(args.aircraft)
+    if cands is None:
+        raise SystemExit(f"{args.aircraft} declares no [candidates]: there is no ensemble to benchmark")
+    t = time.process_time()
+    model = parametric.ParametricModel.derive(cands.union)
+    derive = time.process_time() - t
+    ens = ensemble.Ensemble(cands, model)
+    crit = ensemble.criteria({}, aircraft.parse(args.aircraft).stated)
+    rng = np.random.default_rng(0)
+    classes = np.sort(rng.choice(ens.n_classes, size=min(args.classes, ens.n_classes), replace=False))
+    t = time.process_time()
+    scan = ensemble.scan_classes(ens, classes, crit)
+    linear = time.process_time() - t
+    sizes = ens.class_sizes()
+    members = ens.choices(rng.choice(ens.size, size=args.members, replace=False))
+    t = time.process_time()
+    ensemble.evaluate_members(ens, members, crit)
+    full = time.process_time() - t
+    passed = float(sizes[classes][scan["linear_consistent"]].sum()) / sizes[classes].sum()
+    estimate = ens.n_classes * linear / len(classes) + ens.size * passed * full / len(members)
+    out = {"aircraft": args.aircraft, "members": ens.size, "linear_classes": ens.n_classes,
+           "derive_s": derive, "linear_classes_per_s": len(classes) / linear,
+           "linear_members_per_s": float(sizes[classes].sum()) / linear, "full_members_per_s": len(members) / full,
+           "fraction_passing_linear_filter": passed, "whole_ensemble_one_core_s": estimate}
+    print("| step | rate |\n|---|---|")
+    print(f"| derive the union's model | {derive:.1f} s |")
+    print(f"| linear filter | {out['linear_classes_per_s']:.0f} classes/s = {out['linear_members_per_s']:.0f} members/s |")
+    print(f"| full evaluation | {out['full_members_per_s']:.1f} members/s |")
+    print(f"| whole ensemble ({ens.size} members), one core | about {estimate:.0f} s |")
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.out).write_text(json.dumps(out, indent=1) + "\n", encoding="utf-8")
+
+
+if __name__ == "__main__":
+    main()

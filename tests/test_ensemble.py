@@ -1,0 +1,137 @@
+"""The ensemble of readings: the [candidates] section, the member count, the union's parameter vectors against
+each reading's own model, the linear classes, and the consistency verdicts on a small declared ensemble."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ensemble_helpers import shrink
+from wingrock import aircraft, ensemble, parametric
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER = ROOT / "data" / "generic_fighter.txt"
+BEFORE = json.loads((ROOT / "tests" / "data" / "readings_terms.json").read_text(encoding="utf-8"))
+SMALL_IDS = ("L1", "L2", "L6", "N1")
+
+
+def _terms(ac):
+    return {m: [[t.coefficient, t.monomial, t.id, t.raw] for t in ts] for m, ts in ac.moments.items()}
+
+
+@pytest.mark.parametrize("reading", ["R1", "R2"])
+def test_readings_parse_to_the_same_terms_as_before_the_candidates(reading):
+    ac = aircraft.parse(PAPER, reading)
+    assert _terms(ac) == BEFORE[reading]
+    assert ac.term_names() == BEFORE[f"{reading}_names"]
+    assert sorted(ac.uncertainty) == BEFORE[f"{reading}_uncertainty"]
+
+
+def test_member_count_is_the_product_of_the_declared_candidate_counts():
+    text = PAPER.read_text(encoding="utf-8")
+    section = text.split("\n[candidates]\n")[1].split("\n[C_l]\n")[0]
+    declared = [line.split()[0] for line in section.splitlines()
+                if line.strip() and not line.startswith("#") and "=" not in line]
+    counts = {i: declared.count(i) for i in dict.fromkeys(declared)}
+    c = aircraft.candidates(PAPER)
+    assert dict(zip(c.ids, c.counts)) == counts
+    assert c.size == int(np.prod(list(counts.values()))) == 1179648
+    compact = c.compact()
+    assert [len(compact[i]) for i in c.ids] == c.counts
+    assert compact["L6"][2] == []                          # "none" is a candidate without terms
+    assert ("C_l", 0.79, "a0^3*beta") in compact["L1"][0]
+
+
+def test_a_file_without_candidates_has_no_ensemble():
+    assert aircraft.candidates(ROOT / "tests" / "data" / "supercritical_fighter.txt") is None
+
+
+@pytest.fixture(scope="module")
+def small(tmp_path_factory):
+    path = tmp_path_factory.mktemp("ensemble") / "small.txt"
+    path.write_text(shrink(SMALL_IDS), encoding="utf-8")
+    c = aircraft.candidates(path)
+    ens = ensemble.Ensemble(c, parametric.ParametricModel.derive(c.union))
+    return path, ens, ensemble.criteria({}, aircraft.parse(path).stated)
+
+
+def test_a_member_is_its_reading_through_the_union(small):
+    path, ens, crit = small
+    assert ens.size == 4 * 2 * 3 * 4
+    ch = ens.reading("R2")
+    own = parametric.ParametricModel.derive(aircraft.parse(path, "R2"))
+    ref = parametric.evaluate(own, limit_cycle_deg=crit["limit_cycle_deg"])
+    got = ensemble.evaluate_members(ens, ch, crit)[0]
+    assert got["onset_deg"] == pytest.approx(ref.onset_deg, abs=1e-9)
+    assert got["p1"] == pytest.approx(ref.p1, rel=1e-8)
+    assert got["labels"] == "L1b L2b L6b N1b"
+
+
+def test_the_vectorised_scan_gives_each_class_its_onset(small):
+    _, ens, crit = small
+    classes = np.arange(ens.n_classes)
+    scan = ensemble.scan_classes(ens, classes, crit, batch=7)
+    for cls in (0, 5, ens.n_classes - 1):
+        P = ens.parameters(ens.class_choices([cls]))[0]
+        exact = ensemble.parametric.onsets(ens.model, P)
+        first = next((c["alpha0_deg"] for c in exact.crossings if c["direction"] == "up"), np.nan)
+        assert scan["onset_deg"][cls] == pytest.approx(first, abs=1e-6, nan_ok=True)
+    # every member of a class has the same linear terms
+    members = ens.class_members(3)
+    P = ens.parameters(members)
+    assert np.ptp(P[:, ens.linear_terms], axis=0).max() == 0
+    assert ens.class_sizes().sum() == ens.size
+
+
+def test_r1_is_consistent_and_a_mutated_member_is_not(small):
+    _, ens, crit = small
+    r1 = ens.reading("R1")
+    assert ensemble.evaluate_members(ens, r1, crit)[0]["consistent"]
+    # the betadot reading of L2 moves the onset to about 33 deg: it breaks the stated onset
+    mutated = r1.copy()
+    mutated[ens.ids.index("L2")] = 1
+    row = ensemble.evaluate_members(ens, mutated, crit)[0]
+    assert not row["consistent"] and not row["onset_within"]
+    # and a stated wing-rock angle below the onset is not met by R1
+    row = ensemble.evaluate_members(ens, r1, {**crit, "wing_rock_deg": 29.0})[0]
+    assert not row["consistent"] and not row["wing_rock"]
+
+
+def test_summary_counts_and_influences(small):
+    _, ens, crit = small
+    classes = np.arange(ens.n_classes)
+    scan = ensemble.scan_classes(ens, classes, crit)
+    scan.update({"class": classes, "size": ens.class_sizes()})
+    members = ensemble.members_to_evaluate(ens, [scan], "R1")
+    rows = ensemble.evaluate_members(ens, ens.choices(members), crit)
+    s = ensemble.summarise(ens, scan, rows, "R1", ["R1", "R2"], crit)
+    assert s["members"] == 96
+    assert s["readings"]["R1"]["consistent"]
+    consistent = [r for r in rows if r["consistent"]]
+    assert s["consistent_members"] == len(consistent) >= 1
+    # every consistent member passed the linear filter, and the filter is exact for the linear criteria
+    assert s["linear_consistent_members"] >= s["consistent_members"]
+    assert set(s["one_at_a_time"]) == set(SMALL_IDS)
+    for k in ensemble.RESULTS:
+        shares = [v for v in s["variance_shares"][k].values() if v is not None]
+        assert all(0 <= v <= 1 + 1e-12 for v in shares)
+
+
+def test_criteria_take_the_stated_values_and_say_what_is_missing():
+    assert ensemble.criteria({}, {"onset_deg": 29.23, "stable_deg": 29.1, "wing_rock_deg": 29.4,
+                                  "limit_cycle_deg": 31.0})["onset_tolerance_deg"] == 0.05
+    with pytest.raises(ValueError, match="stable_deg"):
+        ensemble.criteria({}, {"onset_deg": 29.23})
+
+
+def test_the_papers_named_readings_are_consistent_members():
+    c = aircraft.candidates(PAPER)
+    ens = ensemble.Ensemble(c, parametric.ParametricModel.derive(c.union))
+    crit = ensemble.criteria({}, aircraft.parse(PAPER).stated)
+    rows = ensemble.evaluate_members(ens, np.stack([ens.reading("R1"), ens.reading("R2")]), crit)
+    assert [r["consistent"] for r in rows] == [True, True]
+    assert rows[0]["onset_deg"] == pytest.approx(29.2373, abs=1e-4)
+    # R2 has no stable fifth-order cycle at 31 deg: reported, not dropped
+    assert rows[1]["beta_amp"] is None
+    assert ens.class_of(ens.reading("R1")[None])[0] < ens.n_classes

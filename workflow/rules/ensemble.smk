@@ -1,0 +1,98 @@
+# The ensemble of readings (target `ensemble`): every combination of the candidates the data file declares for
+# its garbled terms ([candidates]), evaluated on one parametric model of the union of their terms. The linear
+# classes (distinct choices of the linear terms) are scanned in chunks, one job each; the members that pass the
+# linear criteria, the named readings and the one-at-a-time variants of the default reading get the nonlinear
+# evaluation, also in chunks. Not in `all`: the default build keeps its time.
+
+from wingrock.aircraft import candidates as _declared_candidates
+from wingrock.ensemble import Ensemble as _Ensemble
+
+_CANDS = _declared_candidates(config["aircraft"])
+#: Linear classes of the declared ensemble (0 without candidates), and the jobs that scan them.
+ENSEMBLE_CLASSES = _Ensemble(_CANDS).n_classes if _CANDS is not None else 0
+ENSEMBLE_CLASS_CHUNKS = chunk_count(ENSEMBLE_CLASSES, config["ensemble"]["chunk_classes"])
+ENSEMBLE_MEMBER_CHUNKS = config["ensemble"]["member_chunks"] if _CANDS is not None else 0
+
+
+rule derive_ensemble_model:
+    """The parametric model of the union of every candidate's terms (or a statement: no candidates declared)."""
+    input:
+        code=source_files("workflow/scripts/derive_ensemble_model.py", "ensemble"),
+        data=config["aircraft"],
+    output:
+        json=f"{ENS}/model.json",
+    log:
+        f"{RES}/logs/derive_ensemble_model.log",
+    benchmark:
+        f"{RES}/benchmarks/derive_ensemble_model.tsv"
+    script:
+        "../scripts/derive_ensemble_model.py"
+
+
+rule scan_ensemble:
+    """One chunk of the linear classes: onset, Re lambda_DR at the stable and wing-rock angles, linear criteria."""
+    input:
+        code=source_files("workflow/scripts/scan_ensemble.py"),
+        data=config["aircraft"],
+        model=rules.derive_ensemble_model.output.json,
+    output:
+        csv=f"{ENS}/scan/chunk_{{chunk}}.csv",
+    params:
+        ensemble=config["ensemble"],
+    log:
+        f"{RES}/logs/scan_ensemble/{{chunk}}.log",
+    benchmark:
+        f"{RES}/benchmarks/scan_ensemble/{{chunk}}.tsv"
+    script:
+        "../scripts/scan_ensemble.py"
+
+
+rule evaluate_ensemble:
+    """One chunk of the members that need the nonlinear results: exact onset, p1, fifth-order cycles."""
+    input:
+        code=source_files("workflow/scripts/evaluate_ensemble.py"),
+        data=config["aircraft"],
+        model=rules.derive_ensemble_model.output.json,
+        scans=expand(f"{ENS}/scan/chunk_{{chunk}}.csv", chunk=range(ENSEMBLE_CLASS_CHUNKS)),
+    output:
+        json=f"{ENS}/members/chunk_{{chunk}}.json",
+    params:
+        ensemble=config["ensemble"],
+        chunks=ENSEMBLE_MEMBER_CHUNKS,
+    log:
+        f"{RES}/logs/evaluate_ensemble/{{chunk}}.log",
+    benchmark:
+        f"{RES}/benchmarks/evaluate_ensemble/{{chunk}}.tsv"
+    script:
+        "../scripts/evaluate_ensemble.py"
+
+
+rule analyse_ensemble:
+    input:
+        code=source_files("workflow/scripts/analyse_ensemble.py", "report"),
+        data=config["aircraft"],
+        model=rules.derive_ensemble_model.output.json,
+        scans=expand(f"{ENS}/scan/chunk_{{chunk}}.csv", chunk=range(ENSEMBLE_CLASS_CHUNKS)),
+        members=expand(f"{ENS}/members/chunk_{{chunk}}.json", chunk=range(ENSEMBLE_MEMBER_CHUNKS)),
+    output:
+        json=f"{ENS}/summary.json",
+        report=f"{ENS}/report.md",
+        members=f"{ENS}/members.csv",
+        onsets=f"{ENS}/onsets.csv",
+    params:
+        ensemble=config["ensemble"],
+    log:
+        f"{RES}/logs/analyse_ensemble.log",
+    benchmark:
+        f"{RES}/benchmarks/analyse_ensemble.tsv"
+    script:
+        "../scripts/analyse_ensemble.py"
+
+
+rule ensemble:
+    """Every reading of the garbled appendix: counts, consistency with the paper, spreads, fig_readings."""
+    input:
+        f"{ENS}/summary.json",
+        f"{ENS}/report.md",
+        expand(f"{RES}/figures/{{name}}.{{ext}}", name=list(ENSEMBLE_FIGURES) if _CANDS is not None else [],
+               ext=("png", "pdf", "csv")),
