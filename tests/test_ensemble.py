@@ -135,3 +135,41 @@ def test_the_papers_named_readings_are_consistent_members():
     # R2 has no stable fifth-order cycle at 31 deg: reported, not dropped
     assert rows[1]["beta_amp"] is None
     assert ens.class_of(ens.reading("R1")[None])[0] < ens.n_classes
+
+
+def test_a_members_aircraft_has_its_readings_full_model(small):
+    # the symbolic model the extremes are simulated with: the union's terms with the member's coefficients (zero
+    # for the candidates it does not pick) is the same vector field as the named reading's own
+    from wingrock import eom
+
+    path, ens, _ = small
+    member = int(ens.members(ens.reading("R2")[None])[0])
+    own = eom.full_model(aircraft.parse(path, "R2"))
+    via = eom.full_model(ensemble.member_aircraft(ens, member))
+    rng = np.random.default_rng(2)
+    for _ in range(3):
+        point = {s: v for s, v in zip((*eom.Y, eom.a0), [*rng.uniform(-0.2, 0.2, 6), 0.52])}
+        a, b = (np.array([float(e.evalf(subs=point)) for e in f]) for f in (own, via))
+        np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-12 * np.abs(a).max())
+
+
+def test_a_simulated_member_is_the_pipelines_simulation_of_its_reading(small):
+    # the paper's R1 through the union of a small ensemble, simulated at 31 deg for 100 s, against the cubic-free
+    # full-model simulation of the reading itself (wingrock.cases.simulate_models' settings)
+    from wingrock import cases, eom, models, rhs, simulate
+
+    path, ens, _ = small
+    settings = cases.Settings.from_config({"t_end_s": 100.0, "rtol": 1e-10, "atol": 1e-12, "dt_s": 0.01,
+                                           "window_s": 20.0, "store_every": 2})
+    attitude = {"beta": 0.058, "phi": 0.1, "theta": 0.03}
+    member = int(ens.members(ens.reading("R1")[None])[0])
+    got = ensemble.simulate_member(ens, member, 31.0, settings, attitude)
+    ac = aircraft.parse(path, "R1")
+    field = rhs.compile_rhs(eom.Y, eom.as_floats(eom.full_model(ac)), (eom.a0,), cache_dir=rhs.default_cache_dir())
+    y0, _ = models.initial_states(float(eom.Constants.of(ac).gV), 31.0, attitude)
+    sim = simulate.simulate(field, y0, 100.0, params=[np.radians(31.0)], rtol=1e-10, atol=1e-12, dt=0.01,
+                            validity=cases.VALIDITY)
+    expected = cases.measure(sim.t, sim["beta"], sim["phi"], sim["theta"], 20.0)
+    assert got["status"] == sim.status
+    assert got["beta_amp"] == pytest.approx(expected["beta_amp"], rel=1e-9)
+    assert got["theta_mean"] == pytest.approx(expected["theta_mean"], rel=1e-9)

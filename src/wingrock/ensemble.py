@@ -391,3 +391,39 @@ def summarise(ens: Ensemble, scan: dict, rows: list[dict], default: str, reading
             "consistent_without_cycle_at_limit_cycle_angle": sum(r["beta_amp"] is None for r in consistent),
             "one_at_a_time": oat, "default_reading": default, "variance_shares": shares, "most_influential": most,
             "readings": named, "extremes": extremes}
+
+
+def member_aircraft(ens: Ensemble, member: int):
+    """The aircraft of one member: the union's terms with the member's coefficients (zero for the terms of the
+    candidates it does not pick), for the symbolic models (the full model's simulation)."""
+    import copy
+
+    P = ens.parameters(ens.choices([member]))[0]
+    ac = copy.deepcopy(ens.cands.union)
+    index = {n: i for i, n in enumerate(ens.model.names)}
+    for moment, names in ac.term_names().items():
+        for name, term in zip(names, ac.moments[moment]):
+            term.coefficient = float(P[index[name]])
+    ac.reading = f"member {member}"
+    return ac
+
+
+def simulate_member(ens: Ensemble, member: int, alpha0_deg: float, settings, attitude: dict) -> dict:
+    """The full model's simulation of one member at alpha0 (deg) from ``attitude`` (the pipeline's
+    :func:`wingrock.cases.simulate_models` settings, ``settings``: :class:`wingrock.cases.Settings`): its status
+    and, where it ends on a limit cycle, the measured amplitudes, pitch offset and frequency."""
+    from . import cases, eom, rhs, simulate
+    from .models import initial_states
+
+    ac = member_aircraft(ens, member)
+    field = rhs.compile_rhs(eom.Y, eom.as_floats(eom.full_model(ac)), (eom.a0,), cache_dir=rhs.default_cache_dir())
+    y0, _ = initial_states(float(eom.Constants.of(ac).gV), alpha0_deg, attitude)
+    sim = simulate.simulate(field, y0, settings.t_end, params=[math.radians(alpha0_deg)], rtol=settings.rtol,
+                            atol=settings.atol, dt=settings.dt, validity=cases.VALIDITY)
+    out = {"member": int(member), "alpha0_deg": alpha0_deg, "status": sim.status, "message": sim.message,
+           "t_stop": sim.t_stop}
+    if sim.ok:
+        out.update(cases.measure(sim.t, sim["beta"], sim["phi"], sim["theta"], settings.window))
+    else:
+        out["limit_cycle"] = False
+    return out

@@ -340,10 +340,11 @@ def study_markdown(sensitivity: dict, stability_map: dict, uncertainty: dict) ->
     return "\n".join(out)
 
 
-def ensemble_report(s: dict) -> str:
+def ensemble_report(s: dict, simulated: dict | None = None) -> str:
     """ensemble/report.md: the ensemble of readings of a data file's garbled terms (wingrock.ensemble.summarise)
     for a reader: the counts, the criteria, the spreads over the consistent members, the named readings, the
-    extremes of the beta amplitude and the id that moves each result most."""
+    extremes of the beta amplitude (with ``simulated``, ensemble/extremes.json's entries: their full-model
+    simulations) and the id that moves each result most."""
     results = s["results"]
     c = s["criteria"]
     product = " x ".join(str(n) for n in s["candidates"].values())
@@ -387,6 +388,17 @@ def ensemble_report(s: dict) -> str:
         out += markdown_table(("member", "beta amp", "roll amp", "pitch offset", "onset (deg)", "p1", "picks"), [
             (key.replace("_", " "), _fmt(r["beta_amp"]), _fmt(r["phi_amp"]), _fmt(r["theta_mean"]),
              _fmt(r["onset_deg"], ".4f"), _fmt(r["p1"]), f"`{r['labels']}`") for key, r in s["extremes"].items()])
+        if simulated:
+            out += ["", "The same members simulated (the full model, as the pipeline's simulations, at "
+                    f"{next(iter(simulated.values()))['alpha0_deg']:g} deg): the spread is the model's, not only the "
+                    "theory's.", ""]
+            out += markdown_table(("member", "simulation", "beta amp (sim)", "beta amp (theory)", "roll amp (sim)",
+                                   "roll amp (theory)", "pitch offset (sim)", "pitch offset (theory)"), [
+                (key.replace("_", " "), e["simulation"]["message"] if not e["simulation"].get("limit_cycle")
+                 else "limit cycle", _fmt(e["simulation"].get("beta_amp")), _fmt(e["theory"]["beta_amp"]),
+                 _fmt(e["simulation"].get("phi_amp")), _fmt(e["theory"]["phi_amp"]),
+                 _fmt(e["simulation"].get("theta_mean")), _fmt(e["theory"]["theta_mean"]))
+                for key, e in simulated.items()])
     out += ["", f"## Each garbled id, one at a time (the others at {s['default_reading']})", "",
             "The range of each result over the id's candidates, and the share of its variance over the consistent "
             "members that the id's candidate explains (eta^2).", ""]

@@ -69,14 +69,13 @@ rule evaluate_ensemble:
 
 rule analyse_ensemble:
     input:
-        code=source_files("workflow/scripts/analyse_ensemble.py", "report"),
+        code=source_files("workflow/scripts/analyse_ensemble.py"),
         data=config["aircraft"],
         model=rules.derive_ensemble_model.output.json,
         scans=expand(f"{ENS}/scan/chunk_{{chunk}}.csv", chunk=range(ENSEMBLE_CLASS_CHUNKS)),
         members=expand(f"{ENS}/members/chunk_{{chunk}}.json", chunk=range(ENSEMBLE_MEMBER_CHUNKS)),
     output:
         json=f"{ENS}/summary.json",
-        report=f"{ENS}/report.md",
         members=f"{ENS}/members.csv",
         onsets=f"{ENS}/onsets.csv",
     params:
@@ -87,6 +86,40 @@ rule analyse_ensemble:
         f"{RES}/benchmarks/analyse_ensemble.tsv"
     script:
         "../scripts/analyse_ensemble.py"
+
+
+rule simulate_extremes:
+    """The full model's simulation of the consistent members at the extremes of the beta amplitude."""
+    input:
+        code=source_files("workflow/scripts/simulate_extremes.py"),
+        data=config["aircraft"],
+        model=rules.derive_ensemble_model.output.json,
+        summary=rules.analyse_ensemble.output.json,
+    output:
+        json=f"{ENS}/extremes.json",
+    params:
+        simulation=config["simulation"],
+    log:
+        f"{RES}/logs/simulate_extremes.log",
+    benchmark:
+        f"{RES}/benchmarks/simulate_extremes.tsv"
+    script:
+        "../scripts/simulate_extremes.py"
+
+
+rule write_ensemble_report:
+    input:
+        code=source_files("workflow/scripts/write_ensemble_report.py"),
+        summary=rules.analyse_ensemble.output.json,
+        extremes=rules.simulate_extremes.output.json,
+    output:
+        report(f"{ENS}/report.md", caption="../report/ensemble.rst", category="Ensemble"),
+    log:
+        f"{RES}/logs/write_ensemble_report.log",
+    benchmark:
+        f"{RES}/benchmarks/write_ensemble_report.tsv"
+    script:
+        "../scripts/write_ensemble_report.py"
 
 
 rule ensemble:

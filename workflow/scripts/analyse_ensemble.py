@@ -1,7 +1,7 @@
 """Rule analyse_ensemble: counts, consistency, spreads and influences of the ensemble of readings."""
 import numpy as np
 
-from wingrock import aircraft, ensemble, parametric, report
+from wingrock import aircraft, ensemble, parametric
 from wingrock.files import read_json, read_table, write_json, write_table
 from wingrock.pipeline import log, run_step
 
@@ -12,8 +12,6 @@ def main(sm):
         write_json({"statement": model["statement"], "members": 0}, sm.output.json)
         for path in (sm.output.members, sm.output.onsets):
             write_table(path, {"member": []})
-        with open(sm.output.report, "w", encoding="utf-8") as fh:
-            fh.write("# Every reading of the garbled data\n\n" + model["statement"] + "\n")
         return
     cands = aircraft.candidates(sm.input.data)
     ens = ensemble.Ensemble(cands, parametric.ParametricModel(model))
@@ -32,8 +30,6 @@ def main(sm):
     write_table(sm.output.onsets, {k: scan[k] for k in ("class", "size", "onset_deg", "crossings", "re_stable",
                                                         "re_wing_rock")}
                 | {"linear_consistent": scan["linear_consistent"].astype(int)})
-    with open(sm.output.report, "w", encoding="utf-8") as fh:
-        fh.write(report.ensemble_report(summary))
     log.info("%d members, %d consistent", summary["members"], summary["consistent_members"])
 
 
