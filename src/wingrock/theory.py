@@ -108,15 +108,17 @@ class AircraftNormalForm:
         A = None if nf is None else nf.steady_amplitude()
         return dict(_NO_CYCLE) if A is None else _cycle_entry(nf, A)
 
-    def beta_amplitude(self, alpha0_deg, legs=None) -> np.ndarray:
+    def beta_amplitude(self, alpha0_deg, legs=None, finder=None) -> np.ndarray:
         """Predicted beta amplitude over an array of alpha0: the cycle number ``legs`` (0: the one born at
-        the Hopf point, 1: the one past a fold; default 0) of :func:`cycles`, nan where there is none."""
+        the Hopf point, 1: the one past a fold; default 0) of ``finder`` (default :func:`cycles`; or
+        :func:`pade_cycles`), nan where there is none."""
+        finder = finder or cycles
         a = np.atleast_1d(np.asarray(alpha0_deg, dtype=float))
         legs = np.zeros(a.size, dtype=int) if legs is None else np.asarray(legs, dtype=int)
         out = np.full(a.size, np.nan)
         for i, (x, leg) in enumerate(zip(a, legs)):
             nf = self.normal_form(x)
-            found = [] if nf is None else cycles(nf)
+            found = [] if nf is None else finder(nf)
             if leg < len(found):
                 out[i] = nf.half_peak_to_peak(found[leg][0])[eom.Y.index(eom.beta)]
         return out
@@ -294,13 +296,7 @@ def order_amplitudes(ac: Aircraft, cubic: eom.CubicModel, alpha_deg, predictor: 
         out[key] = models[key].beta_amplitude(a, legs) if len(a) else np.array([])
     for key, order in RESUMMATION.items():
         model = next(m for m in models.values() if m.order == order)
-        values = np.full(a.size, np.nan)
-        for i, (x, leg) in enumerate(zip(a, legs)):
-            nf = model.normal_form(x)
-            found = [] if nf is None else pade_cycles(nf)
-            if leg < len(found):
-                values[i] = nf.half_peak_to_peak(found[leg][0])[eom.Y.index(eom.beta)]
-        out[key] = values
+        out[key] = model.beta_amplitude(a, legs, finder=pade_cycles) if len(a) else np.array([])
     return out
 
 
