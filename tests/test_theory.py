@@ -61,9 +61,8 @@ def test_series_converges_to_the_continued_branch_at_31_deg():
 
 
 def test_summary_keys_and_graceful_without_hopf_point(reading):
-    """About 25 s a reading: the summary derives its predictor, the Taylor expansion to the highest order, the
-    normal forms of each order and the error budget itself (the default path of theory_summary), and reduces the
-    model at three branch points."""
+    """The default path of theory_summary: it derives its predictor, the Taylor expansion to the highest order,
+    the normal forms of each order and the error budget itself, and reduces the model at three branch points."""
     ac, cubic, P, hopf = reading
     a = np.array([hopf + 0.01, hopf + 0.3, hopf + 0.8])
     fifth = theory.AircraftNormalForm(ac, 5)
