@@ -1,6 +1,7 @@
 """The continued wing-rock branch of the appendix aircraft against eigenvalues and long simulations."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -78,3 +79,29 @@ def test_best_order_meets_the_accuracy_targets_on_the_builds_own_branch(pipeline
     assert np.all(np.isfinite(radius) & (radius > 0))
     conv = th["convergence"]
     assert conv["radius_min"] == pytest.approx(radius.min()) and conv["radius_max"] == pytest.approx(radius.max())
+
+
+def test_a_wing_rock_band_is_followed_from_one_hopf_point_to_the_other():
+    # tests/data/band_fighter.txt: roll damping that recovers at high alpha0 gives a band of wing rock between two
+    # Hopf points; the placed orbit range takes AUTO from the first to the second, and the default order of the
+    # theory follows the branch over the whole band, where the cycle grows and shrinks to nothing again
+    from wingrock import aircraft, angles, continuation, eom, parametric, regime, theory
+
+    ac = aircraft.parse(Path(__file__).resolve().parent / "data" / "band_fighter.txt")
+    model = parametric.ParametricModel.derive(ac, max(theory.ORDERS.values()))
+    scan = parametric.onsets(model)
+    found = regime.classify(scan.grid_deg, scan.dutch_roll_real, scan.crossings, scan.crossings, -1.0, model.validity)
+    assert found["regime"] == "several_onsets"
+    up, down = (c["alpha0_deg"] for c in scan.crossings)
+    config = {"figure_angles": dict.fromkeys(("stable_deg", "unstable_deg", "limit_cycle_deg"), "auto"),
+              "cases_deg": [], "continuation": {"sweep_deg": "auto", "orbit_range_deg": "auto"}}
+    orbit = angles.place(config, {}, found, model.validity)["orbit_range_deg"]
+    result = continuation.hopf_continuation(eom.Y, eom.as_floats(eom.full_model(ac)), eom.a0, model.validity, orbit,
+                                            names=[str(s) for s in eom.Y], orbit_dsmax=0.05)
+    assert [h.alpha0_deg for h in result.hopf] == pytest.approx([up, down], abs=1e-6)
+    assert result.alpha0_deg.min() == pytest.approx(up, abs=1e-3) and down - result.alpha0_deg.max() < 0.01
+    assert result.stable.all()
+    best = theory.AircraftNormalForm(ac, theory.ORDERS[theory.BEST], model)
+    for a in (31.0, 33.0, 35.0, 35.5):
+        j = int(np.argmin(np.abs(result.alpha0_deg - a)))
+        assert best.beta_amplitude([result.alpha0_deg[j]])[0] == pytest.approx(result.amplitude["beta"][j], rel=1e-3)

@@ -207,6 +207,21 @@ def test_auto_angles_sides_mirror_and_limits():
     assert none["sweep_deg"] == [] and none["orbit_range_deg"] is None
 
 
+def test_the_orbit_range_of_a_wing_rock_band_ends_at_its_second_hopf_point():
+    # several_onsets: Re(Dutch roll) up at 30.346 and down again at 35.709 deg; the range stops on the last
+    # 0.1 deg point before the second Hopf point instead of 7 deg past the first
+    regime = {"onset_deg": 30.346, "supercritical": True,
+              "crossings": {"eigenvalue": [{"alpha0_deg": 30.346, "direction": "up"},
+                                           {"alpha0_deg": 35.709, "direction": "down"}]}}
+    assert angles.place(AUTO, {}, regime, (20, 40))["orbit_range_deg"] == [30.3, 35.7]
+    # a band that ends beyond the validity range, and a down crossing below the onset, leave the usual range
+    beyond = {**regime, "crossings": {"eigenvalue": [{"alpha0_deg": 30.346, "direction": "up"}]}}
+    assert angles.place(AUTO, {}, beyond, (20, 40))["orbit_range_deg"] == [30.3, 37.5]
+    below = {**regime, "crossings": {"eigenvalue": [{"alpha0_deg": 25.0, "direction": "down"},
+                                                    {"alpha0_deg": 30.346, "direction": "up"}]}}
+    assert angles.place(AUTO, {}, below, (20, 40))["orbit_range_deg"] == [30.3, 37.5]
+
+
 def test_stated_angles_win_and_fall_back_to_auto():
     cfg = {**AUTO, "figure_angles": {"stable_deg": "stated", "unstable_deg": "stated", "limit_cycle_deg": 33.3},
            "cases_deg": [25.0]}

@@ -73,10 +73,24 @@ def _sweep(onset, upward, validity):
     return sorted(_grid(a) for a in angles if lo <= a <= hi)
 
 
-def _orbit_range(onset, upward, validity):
+def _band_end(regime, onset):
+    """The second Hopf point of a wing-rock band: the first crossing of Re(Dutch roll) from + to - above the
+    onset (regime several_onsets), or None."""
+    downs = [c["alpha0_deg"] for c in regime.get("crossings", {}).get("eigenvalue", [])
+             if c["direction"] == "down" and c["alpha0_deg"] > onset]
+    return min(downs, default=None)
+
+
+def _orbit_range(onset, upward, validity, end=None):
+    """The continuation's orbit range: from the onset ORBIT_SPAN_DEG towards the side of the branch or, where a
+    wing-rock band ends at a second Hopf point ``end`` (deg), up to the last 0.1 deg grid point before it, so that
+    the branch is followed from one Hopf point to the other (at the second the cycle shrinks to nothing, and a
+    range past it would leave AUTO creeping there until its step limit)."""
     lo, hi = validity
     if upward:
         a, b = math.floor(10 * onset) / 10, round(2 * (onset + ORBIT_SPAN_DEG)) / 2
+        if end is not None:
+            b = math.floor(10 * end) / 10
     else:
         a, b = round(2 * (onset - ORBIT_SPAN_DEG)) / 2, math.ceil(10 * onset) / 10
     return [max(a, lo), min(b, hi)]
@@ -101,6 +115,7 @@ def place(config: dict, stated: dict, regime: dict, validity) -> dict:
         sweep, orbit = [], None
     else:
         sweep = _sweep(onset, upward, validity) if cont["sweep_deg"] == "auto" else [float(a) for a in cont["sweep_deg"]]
-        orbit = (_orbit_range(onset, upward, validity) if cont["orbit_range_deg"] == "auto"
+        end = _band_end(regime, onset) if upward else None
+        orbit = (_orbit_range(onset, upward, validity, end) if cont["orbit_range_deg"] == "auto"
                  else [float(a) for a in cont["orbit_range_deg"]])
     return {**figure, "source": source, "cases_deg": cases, "sweep_deg": sweep, "orbit_range_deg": orbit}
