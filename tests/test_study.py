@@ -111,7 +111,7 @@ def test_the_onset_curve_is_autos_two_parameter_continuation_of_the_hopf_point(p
     P = sp.Symbol("P", real=True)
     curve = continuation.hopf_curve(eom.Y, list(eom.full_model(ac, symbols={TOP: P})), eom.a0, P, paper.validity,
                                     float(paper.nominal[paper.index[TOP]]), (float(values[0]), float(values[-1])))
-    check = study.auto_check({}, {"value": curve.second, "alpha0_deg": curve.alpha0_deg}, paper, TOP)
+    check = study.auto_check({"value": curve.second, "alpha0_deg": curve.alpha0_deg}, paper, TOP)
     assert check["points"] >= 10 and check["within"]
     assert check["max_abs_difference_deg"] < 1e-6
 

@@ -54,7 +54,7 @@ def write_map(folder, model, name, values, alpha0, auto=True):
                                                     study._with(model, name, pts["value"][i])).imag for i in on])}
     write_table(folder / "hopf_curve.csv", hopf, exact=True)
     summary = study.merge_map(model, name, pts)
-    summary["auto_check"] = study.auto_check(points, read_table(folder / "hopf_curve.csv"), model, name)
+    summary["auto_check"] = study.auto_check(read_table(folder / "hopf_curve.csv"), model, name)
     summary["alpha0_deg"] = [float(alpha0[0]), float(alpha0[-1])]
     write_table(folder / "map.csv", {**points, "kind": study.criticality(points)})
     write_table(folder / "map_grid.csv", {"value": np.repeat(points["value"], len(alpha0)),

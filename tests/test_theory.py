@@ -54,7 +54,7 @@ def test_derivative_tensors_read_off_the_terms_are_sympys_derivatives_bit_for_bi
 def test_series_converges_to_the_continued_branch_at_31_deg():
     """About 8 s: the ninth-order Taylor expansion and reduction of the full model."""
     ac = aircraft.parse(DATA, "R1")
-    beta_31 = 0.2879    # continued branch and long simulation of the full model (issue 11)
+    beta_31 = 0.2879    # continued branch and long simulation of the full model
     errors = {order: theory.AircraftNormalForm(ac, order).steady(31.0)["beta_amp"] / beta_31 - 1
               for order in (3, 5, 9)}
     assert abs(errors[9]) < 5e-3 < abs(errors[3]) < abs(errors[5])

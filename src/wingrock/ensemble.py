@@ -197,13 +197,6 @@ class _Linear:
         return self.J0[None] + np.einsum("mk,...kij->m...ij", C, self.D)
 
 
-def _dutch_roll_real(model, a_rad, J, P):
-    """Re lambda_DR masked (nan) where there is no Dutch roll or Eq. 8 has omega1^2 <= 0 or Omega^2 <= 0."""
-    real = model.dutch_roll(a_rad, P, J).real
-    w2, W2 = model.frequencies_squared(a_rad, P, J)
-    return np.where((w2 > 0) & (W2 > 0), real, np.nan)
-
-
 def scan_classes(ens: Ensemble, classes, crit: dict, batch: int = 2048) -> dict:
     """The linear scan of each linear class (its representative member): the first up-crossing of Re lambda_DR in
     the validity range (the onset, nan where none; refined to 1e-8 deg), the number of crossings, Re lambda_DR at
@@ -220,7 +213,7 @@ def scan_classes(ens: Ensemble, classes, crit: dict, batch: int = 2048) -> dict:
         sl = slice(s, s + batch)
         P = ens.parameters(ens.class_choices(classes[sl]))
         J = lin.jacobian(P[:, lin.terms])                         # (b, angles, 6, 6)
-        real = _dutch_roll_real(m, a_full, J, m.nominal)
+        real = m.dutch_roll_real(a_full, m.nominal, J)
         out["re_stable"][sl], out["re_wing_rock"][sl] = real[:, -2], real[:, -1]
         r = real[:, :N_SCAN]
         fa, fb = r[:, :-1], r[:, 1:]

@@ -371,14 +371,17 @@ class NormalForm:
                 X[:, j - k] += self.W[:, a] * rho ** (j + k)
         return X
 
-    def orbit(self, A, samples: int = PHASE_SAMPLES) -> np.ndarray:
-        """(n, samples) states over one period of the cycle of amplitude A, uniform in psi."""
+    def orbit(self, A, samples: int = PHASE_SAMPLES, states=None) -> np.ndarray:
+        """(n, samples) states over one period of the cycle of amplitude A, uniform in psi (``states``: the
+        indices of the states to reconstruct, default all)."""
         X = self.harmonics(A)
+        X = X if states is None else X[list(states)]
         return X[:, :1].real + 2 * (X[:, 1:] @ waves(self.order, samples)).real
 
-    def half_peak_to_peak(self, A) -> np.ndarray:
-        """Half peak-to-peak of every state on the cycle of amplitude A (as the continuation measures)."""
-        x = self.orbit(A)
+    def half_peak_to_peak(self, A, states=None) -> np.ndarray:
+        """Half peak-to-peak of every state (or of ``states``) on the cycle of amplitude A (as the continuation
+        measures)."""
+        x = self.orbit(A, states=states)
         return (x.max(axis=1) - x.min(axis=1)) / 2
 
 

@@ -31,7 +31,6 @@ and, for p1 at the Hopf point and the amplitude at a fixed alpha0, the tangent o
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass, field
 
@@ -258,18 +257,6 @@ class ParametricModel:
         linear = np.searchsorted(self._keep, self._linear)
         return np.swapaxes(self.coefficients(alpha0_rad, P, monomials=linear), -1, -2)
 
-    def eq8_jacobian(self, alpha0_rad, P=None) -> np.ndarray:
-        """The linearisation in the paper's states x = (beta, phi, theta, beta', phi', theta') (Eq. 8), shape
-        (..., 6, 6): T Df(0) T^-1 with x = T y to first order (beta' from Eq. 7, phi' = p, theta' = q)."""
-        P = self.nominal if P is None else np.asarray(P)
-        a = np.asarray(alpha0_rad)
-        J = self.jacobian(a, P)
-        gV = P[..., self.index["g"]] / P[..., self.index["V"]]
-        T = np.zeros(J.shape, dtype=J.dtype)
-        T[..., [0, 1, 2, 4, 5], [0, 1, 2, 3, 4]] = 1.0
-        T[..., 3, 1], T[..., 3, 3], T[..., 3, 5] = gV * np.cos(a), np.sin(a), -np.cos(a)
-        return T @ J @ np.linalg.inv(T)
-
     def frequencies_squared(self, alpha0_rad, P=None, J=None) -> tuple[np.ndarray, np.ndarray]:
         """(omega1^2, Omega^2) of Eq. 8: minus the coefficients of beta in beta'' and of theta in theta''. With
         x = T y, T e_beta = e_beta and T e_theta = e_theta, so they are rows of T times columns of Df(0) (``J``,
@@ -280,6 +267,14 @@ class ParametricModel:
         gV = P[..., self.index["g"]] / P[..., self.index["V"]]
         w2 = -(gV * np.cos(a) * J[..., 1, 0] + np.sin(a) * J[..., 3, 0] - np.cos(a) * J[..., 5, 0])
         return w2, -J[..., 4, 2]
+
+    def dutch_roll_real(self, alpha0_rad, P=None, J=None) -> np.ndarray:
+        """Re lambda_DR where the theory has a Dutch roll, nan elsewhere: where the lateral block has no
+        oscillatory pair or Eq. 8 has omega1^2 <= 0 or Omega^2 <= 0 (as the pipeline's regime); ``J``: the
+        Jacobian, computed when not given."""
+        J = self.jacobian(alpha0_rad, P) if J is None else J
+        w2, W2 = self.frequencies_squared(alpha0_rad, P, J)
+        return np.where((w2 > 0) & (W2 > 0), self.dutch_roll(alpha0_rad, P, J).real, np.nan)
 
     def dutch_roll(self, alpha0_rad, P=None, J=None) -> np.ndarray:
         """The Dutch-roll eigenvalue (the oscillatory lateral eigenvalue of largest imaginary part,
@@ -356,11 +351,7 @@ def onsets(model: ParametricModel, P=None, n_scan: int = N_SCAN) -> Onsets | lis
     grid = np.linspace(*model.validity, n_scan)
     a = np.radians(grid) if P.ndim == 1 else np.radians(grid)[None, :]
     Pg = P if P.ndim == 1 else P[:, None, :]
-    J = model.jacobian(a, Pg)
-    real = model.dutch_roll(a, Pg, J).real
-    # no Dutch roll for the theory where Eq. 8 has omega1^2 <= 0 or Omega^2 <= 0 (as the pipeline's regime)
-    w2, W2 = model.frequencies_squared(a, Pg, J)
-    real = np.where((w2 > 0) & (W2 > 0), real, np.nan)
+    real = model.dutch_roll_real(a, Pg)
 
     def refine(row, values):
         def f(a_deg):
@@ -401,13 +392,6 @@ def reduction(model: ParametricModel, alpha0_deg: float, P=None, *, order: int =
                                                     omega_guess=float(lam.imag))
     except np.linalg.LinAlgError as err:
         raise normal_form.ReductionError(f"a singular homological system at {alpha0_deg:g} deg ({err})") from None
-
-
-def _half_peak_to_peak(nf: normal_form.NormalForm, A: float, states) -> np.ndarray:
-    """:meth:`wingrock.normal_form.NormalForm.half_peak_to_peak` of the given states only."""
-    X = nf.harmonics(A)[list(states)]
-    x = X[:, :1].real + 2 * (X[:, 1:] @ normal_form.waves(nf.order)).real
-    return (x.max(axis=1) - x.min(axis=1)) / 2
 
 
 def _reduce(model, alpha0_deg, P, order, tangent=None):
@@ -469,7 +453,7 @@ def evaluate(model: ParametricModel, P=None, *, limit_cycle_deg: float | None = 
         else:
             A = nf.steady_amplitude()
             if A is not None:
-                amp = _half_peak_to_peak(nf, A, (_BETA, _PHI))
+                amp = nf.half_peak_to_peak(A, (_BETA, _PHI))
                 cycle = {"beta_amp": float(amp[0]), "phi_amp": float(amp[1]),
                          "theta_mean": float(nf.harmonics(A)[_THETA, 0].real), "lateral_freq": float(nf.frequency(A))}
             elif nf.mu < 0:  # the trim is stable there: disturbances decay, the motion has no amplitude

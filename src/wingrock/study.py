@@ -84,9 +84,9 @@ def sensitivity_rows(model: ParametricModel, *, limit_cycle_deg: float | None, P
     rows = []
     for rank, j in enumerate(order, 1):
         row = {"rank": rank, "name": model.names[j], "value": float(P[j])}
-        for key, short in zip(keys, keys):
-            row[f"d_{short}"] = float(cols[key][j])
-            row[f"{short}_per_10pct"] = float(cols[key][j] * RELATIVE_CHANGE * P[j])
+        for key in keys:
+            row[f"d_{key}"] = float(cols[key][j])
+            row[f"{key}_per_10pct"] = float(cols[key][j] * RELATIVE_CHANGE * P[j])
         rows.append(row)
     return rows, s["values"]
 
@@ -121,9 +121,7 @@ def _with(model: ParametricModel, name: str, value: float) -> np.ndarray:
 
 def _hopf(model: ParametricModel, P) -> dict:
     """The first onset of a variant with p1 (order 3) and p5, l2 (order 5) there; nan where none."""
-    from .regime import first_up
-
-    onset = first_up(parametric.onsets(model, P).crossings)
+    onset = first_onset(model, P)
     out = {"onset_deg": math.nan, "p1": math.nan, "p5": math.nan, "l2": math.nan}
     if onset is None:
         return out
@@ -161,7 +159,7 @@ def criticality(points: dict) -> np.ndarray:
                     np.where(p1 < 0, "supercritical", np.where(p1 > 0, "subcritical", "degenerate")))
 
 
-def auto_check(points: dict, curve: dict, model: ParametricModel, name: str) -> dict:
+def auto_check(curve: dict, model: ParametricModel, name: str) -> dict:
     """The onset curve against AUTO's: at each AUTO point (P, alpha0*) the parametric model's onset at that P
     (root of Re lambda_DR nearest to AUTO's), the largest difference and whether it is within
     :data:`AUTO_TOLERANCE_DEG`. ``curve``: hopf_curve.csv (empty: no check)."""

@@ -16,7 +16,7 @@ def main(sm):
               for k in ("value", "onset_deg", "p1", "p5", "l2")}
     amp = np.concatenate([np.array(c["beta_amp"], dtype=float).reshape(-1, len(alpha0)) for c in chunks])
     summary = study.merge_map(model, name, {**points, "beta_amp": amp})
-    summary["auto_check"] = study.auto_check(points, read_table(sm.input.hopf_curve), model, name)
+    summary["auto_check"] = study.auto_check(read_table(sm.input.hopf_curve), model, name)
     summary["alpha0_deg"] = [float(alpha0[0]), float(alpha0[-1])]
     kind = study.criticality(points)
     write_table(sm.output.csv, {**points, "kind": kind})
