@@ -21,6 +21,7 @@ include: "workflow/rules/summary.smk"
 include: "workflow/rules/study.smk"
 include: "workflow/rules/ensemble.smk"
 include: "workflow/rules/notebooks.smk"
+include: "workflow/rules/jsbsim.smk"
 
 
 rule all:
@@ -44,6 +45,14 @@ rule study:
         f"{STUDY}/map_grid.csv",
         f"{STUDY}/samples.csv",
         expand(f"{RES}/figures/{{name}}.{{ext}}", name=["fig_sensitivity", *STUDY_FIGURES], ext=("png", "pdf", "csv")),
+
+
+rule jsbsim:
+    """A JSBSim aircraft (config key jsbsim): onsets in both frames against JSBSim's own; not in `all`."""
+    input:
+        f"{JSB_RES}/summary.json",
+        f"{JSB_RES}/report/jsbsim.md",
+        rules.plot_jsbsim.output,
 
 
 rule benchmarks:

@@ -95,3 +95,22 @@ ensemble:
   # linear classes per scan_ensemble job; evaluate_ensemble jobs for the nonlinear results
   chunk_classes: 60000
   member_chunks: 2
+
+# A JSBSim aircraft (target `jsbsim`, wingrock.jsbsim; see docs/jsbsim.md): a name of the jsbsim package's aircraft
+# folder (f16) or a path to an aircraft XML; everything goes to results/<its file stem>/. Its open-loop variant is
+# trimmed by JSBSim in 1-g level flight at altitude_ft (gear up) at alpha0 from start to stop every step deg, found
+# by scanning the speed from speed_scan_fps[0] down to speed_scan_fps[1] ft/s. The paper's frame flies the
+# flight condition of the trim at reference_deg (auto: the middle of the range). JSBSim's open-loop simulations
+# start from the trim at each of simulate_deg with the sideslip beta0_deg and fly t_end_s seconds; the last
+# window_s seconds are measured.
+jsbsim:
+  aircraft: f16
+  altitude_ft: 10000
+  alpha0_deg: {start: 20, stop: 50, step: 1}
+  reference_deg: auto
+  speed_scan_fps: [900, 80]
+  simulate_deg: [36, 38, 40]
+  simulation:
+    t_end_s: 600
+    beta0_deg: 1.0
+    window_s: 60

@@ -119,8 +119,40 @@ properties:
       chunk_classes: {type: integer, minimum: 1}
       member_chunks: {type: integer, minimum: 1, maximum: 1000}
     required: [onset_tolerance_deg, onset_deg, stable_deg, wing_rock_deg, amplitudes_deg, chunk_classes, member_chunks]
+  jsbsim:
+    type: object
+    additionalProperties: false
+    properties:
+      aircraft: {type: string, minLength: 1}
+      altitude_ft: {type: number, minimum: 0, maximum: 80000}
+      alpha0_deg:
+        type: object
+        additionalProperties: false
+        properties:
+          start: {$ref: "#/$defs/angle"}
+          stop: {$ref: "#/$defs/angle"}
+          step: {type: number, exclusiveMinimum: 0, maximum: 20}
+        required: [start, stop, step]
+      reference_deg: {$ref: "#/$defs/angle_or_auto"}
+      speed_scan_fps:
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 2
+        maxItems: 2
+      simulate_deg:
+        type: array
+        items: {$ref: "#/$defs/angle"}
+      simulation:
+        type: object
+        additionalProperties: false
+        properties:
+          t_end_s: {type: number, exclusiveMinimum: 0, maximum: 100000}
+          beta0_deg: {type: number, exclusiveMinimum: 0, maximum: 30}
+          window_s: {type: number, exclusiveMinimum: 0}
+        required: [t_end_s, beta0_deg, window_s]
+    required: [aircraft, altitude_ft, alpha0_deg, reference_deg, speed_scan_fps, simulate_deg, simulation]
 required: [aircraft, reading, readings, kinematics, alpha0_grid, figure_angles, cases_deg, simulation, continuation,
-           theory, study, ensemble]
+           theory, study, ensemble, jsbsim]
 $defs:
   angle: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 90}   # as wingrock.inputs.aircraft.RANGES for angles
   angle_or_stated:

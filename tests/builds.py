@@ -24,6 +24,8 @@ other build fixtures:
   configuration in a folder of its own (the determinism test);
 * ``pipeline_idle``: the default build's folder once every build in it has finished (for tests that run
   Snakemake there themselves, with :func:`run_snakemake`);
+* ``jsbsim_build``: the JSBSim F-16 (target ``jsbsim``) with a small configuration (:data:`JSBSIM_SMALL`), in
+  a folder of its own;
 * ``study_builds``: the parameter studies of the paper's aircraft with a small configuration
   (:data:`STUDY_SMALL`), once with the local executor and once through snakemake-executor-plugin-cluster-generic
   with a submit script that starts every job as a separate local process (tests/cluster/submit.sh), each in a
@@ -119,6 +121,15 @@ STUDY_SMALL = {
         "map": {"points": 5, "alpha0_points": 4, "chunk_points": 2},
         "uncertainty": {"samples": 16, "chunk_rows": 40},
     },
+}
+#: The small configuration of the JSBSim build: the F-16 trimmed every 2 deg from 30 to 46 deg (both Hopf points
+#: inside), one open-loop simulation of 150 s.
+JSBSIM_SMALL = {
+    "jsbsim": {
+        "alpha0_deg": {"start": 30, "stop": 46, "step": 2},
+        "simulate_deg": [38],
+        "simulation": {"t_end_s": 150, "window_s": 60},
+    }
 }
 #: The cluster-generic executor with the fake submit script, two jobs at a time (a remote executor needs
 #: --jobs; -c2 stays the cores of each job), status checks every second.
@@ -312,8 +323,10 @@ STUDY_BUILDS = {
     "local": Build("study_local", ["study"], STUDY_SMALL, nice=BACKGROUND_NICE),
     "cluster": Build("study_cluster", ["study"], STUDY_SMALL, nice=BACKGROUND_NICE, extra_args=CLUSTER_ARGS),
 }
+#: The JSBSim F-16 with :data:`JSBSIM_SMALL` (fixture ``jsbsim_build``).
+JSBSIM_BUILD = Build("jsbsim", ["jsbsim"], JSBSIM_SMALL, nice=BACKGROUND_NICE)
 #: Every build of the session (stopped at its end by :func:`stop_all`).
-ALL = (PIPELINE, *REGIME_BUILDS.values(), SUPERCRITICAL_TWIN, *STUDY_BUILDS.values())
+ALL = (PIPELINE, *REGIME_BUILDS.values(), SUPERCRITICAL_TWIN, *STUDY_BUILDS.values(), JSBSIM_BUILD)
 #: fixture -> the builds it waits for, in the order they are started.
 BUILDS_OF = {
     "pipeline": [PIPELINE],
@@ -321,9 +334,17 @@ BUILDS_OF = {
     "supercritical_twin": [SUPERCRITICAL_TWIN],
     "pipeline_idle": [PIPELINE],
     "study_builds": list(STUDY_BUILDS.values()),
+    "jsbsim_build": [JSBSIM_BUILD],
 }
 #: fixture -> place in the run order (0: tests without a build; the others after them in this order).
-STAGE = {"pipeline": 1, "pipeline_idle": 2, "regime_builds": 3, "supercritical_twin": 4, "study_builds": 5}
+STAGE = {
+    "pipeline": 1,
+    "pipeline_idle": 2,
+    "regime_builds": 3,
+    "supercritical_twin": 4,
+    "study_builds": 5,
+    "jsbsim_build": 6,
+}
 
 
 def stage(fixturenames):

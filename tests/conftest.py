@@ -92,6 +92,12 @@ def study_builds():
 
 
 @pytest.fixture(scope="session")
+def jsbsim_build():
+    """The working directory of the JSBSim F-16 build (builds.JSBSIM_BUILD)."""
+    return builds.JSBSIM_BUILD.wait()
+
+
+@pytest.fixture(scope="session")
 def pipeline_idle(pipeline):
     """The default build's working directory once no build runs in it any more."""
     for build in builds.REGIME_BUILDS.values():

@@ -15,7 +15,7 @@ import wingrock
 from wingrock import pipeline
 
 PACKAGE = Path(wingrock.__file__).parent
-STAGES = ("inputs", "model", "paper", "reduction", "numerics", "studies", "outputs")
+STAGES = ("inputs", "model", "paper", "reduction", "numerics", "studies", "outputs", "jsbsim")
 MODULES = sorted(
     "wingrock." + ".".join(p.relative_to(PACKAGE).with_suffix("").parts)
     for p in PACKAGE.rglob("*.py")

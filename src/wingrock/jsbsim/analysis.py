@@ -1,0 +1,170 @@
+"""A JSBSim aircraft from its XML to its onsets: the import, the open-loop variant, JSBSim's trims and
+linearisation over alpha0, the Dutch-roll eigenvalue in JSBSim and in the project's two frames, the Hopf
+points refined by trimming at the crossings, the onset budget, and JSBSim's open-loop simulations."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from scipy.optimize import brentq
+
+from wingrock.jsbsim import fdm, lateral, openloop, xml_model
+from wingrock.numerics import signals
+
+__all__ = [
+    "HOPF_XTOL_DEG",
+    "import_aircraft",
+    "Study",
+    "measure_history",
+    "RECORD",
+    "record_for",
+    "statement",
+    "SUSTAINED_CHANGE",
+    "SETTLED_RAD",
+]
+
+#: Tolerance of the refined Hopf points (deg of alpha0).
+HOPF_XTOL_DEG = 1e-4
+#: Change of the beta amplitude between the last two windows up to which a cycle counts as sustained (the
+#: cycles of a real aircraft in full six-degree-of-freedom motion are irregular from cycle to cycle).
+SUSTAINED_CHANGE = 0.1
+#: Beta amplitude (rad) below which the motion has settled.
+SETTLED_RAD = 1e-3
+#: What JSBSim's simulations record of the motion: column -> property (:func:`record_for` adds the surfaces).
+RECORD = {
+    "beta": "aero/beta-rad",
+    "phi": "attitude/phi-rad",
+    "theta": "attitude/theta-rad",
+    "alpha": "aero/alpha-rad",
+    "p": "velocities/p-rad_sec",
+    "q": "velocities/q-rad_sec",
+    "r": "velocities/r-rad_sec",
+    "V": "velocities/vt-fps",
+}
+
+
+def record_for(open_loop: dict) -> dict:
+    """:data:`RECORD` and every surface of the open-loop variant (driven or held), under its property's name."""
+    surfaces = [*open_loop["driven"], *open_loop["held"]]
+    return {**RECORD, **{p.split("/")[-1]: p for p in surfaces}}
+
+
+def import_aircraft(spec: str, out_dir: str | Path) -> dict:
+    """Import the JSBSim aircraft ``spec`` (name or path): the aerodynamics (checked, with the inventory of
+    what the frames hold) and the open-loop variant written into ``out_dir``."""
+    src = fdm.locate(spec)
+    aero = xml_model.read_aero(src)
+    ol = openloop.write_open_loop(src, Path(out_dir) / f"{src.stem}_openloop", aero)
+    return {"source": str(src), "aero": aero.to_dict(), "open_loop": dict(ol)}
+
+
+class Study:
+    """JSBSim's trims of one aircraft at one altitude, with the project's frames beside them."""
+
+    def __init__(self, source: str, open_loop: dict, altitude_ft: float, v_max_fps: float, v_min_fps: float):
+        self.aero = xml_model.read_aero(source)
+        self.source = Path(source)
+        self.open_loop = open_loop
+        self.altitude_ft = altitude_ft
+        variant = Path(open_loop["xml"])
+        self.session = fdm.Session(variant.parent.parent, open_loop["name"])
+        self.reference = fdm.Session(self.source.parent.parent, self.source.stem)
+        self.scan = fdm.trim_speed_scan(
+            self.session, self.reference, open_loop["held"], altitude_ft, v_max_fps, v_min_fps
+        )
+        self._trims: dict = {}
+
+    def trim(self, alpha0_deg: float) -> dict:
+        """The trim record at alpha0 (cached): TRIM_PROPERTIES values, ``held``, ``holds``, ``lateral`` A."""
+        key = round(float(alpha0_deg), 9)
+        if key not in self._trims:
+            t = fdm.trim_at(
+                self.session,
+                self.reference,
+                self.open_loop["held"],
+                list(self.aero.held),
+                alpha0_deg,
+                self.altitude_ft,
+                self.scan,
+            )
+            self._trims[key] = {
+                "alpha0_deg": float(alpha0_deg),
+                **t.values,
+                "held": t.held,
+                "holds": t.holds,
+                "jsbsim_lateral": t.lateral().tolist(),
+                "jsbsim_eigenvalues": sorted(np.linalg.eigvals(t.A).tolist(), key=lambda z: (-z.real, z.imag)),
+            }
+        return self._trims[key]
+
+    def dutch_roll(self, alpha0_deg: float, frame: str | frozenset, reference: dict) -> complex | None:
+        """Dutch-roll eigenvalue at alpha0 in ``frame``: ``"jsbsim"`` or a set of :data:`lateral.TERMS`."""
+        t = self.trim(alpha0_deg)
+        if frame == "jsbsim":
+            return lateral.dutch_roll(np.array(t["jsbsim_lateral"]))
+        return lateral.dutch_roll(lateral.frame_matrix(self.aero, t, reference, frame))
+
+    def refine(self, a_lo: float, a_hi: float, frame, reference: dict) -> float:
+        """The Hopf point between two angles of the grid, by Brent's method on Re(lambda_DR), trimming at
+        every angle it tries."""
+
+        def re(a):
+            lam = self.dutch_roll(a, frame, reference)
+            return math.nan if lam is None else lam.real
+
+        return brentq(re, a_lo, a_hi, xtol=HOPF_XTOL_DEG)
+
+
+def measure_history(h: dict, window_s: float, theta0: float) -> dict:
+    """The measurements of one simulation, as the project measures its own signals
+    (:mod:`wingrock.numerics.signals`): beta and phi amplitude (half peak to peak over the last
+    ``window_s``), the beta amplitude's trend, the frequency (rad/s), the mean pitch offset from the trim;
+    whether the motion departed (|phi| > 90 deg or alpha outside 0-90 deg) and how far the surfaces (every
+    column of ``h`` that is not of :data:`RECORD`) moved."""
+    t = h["t"]
+    departed = bool(np.any(np.abs(h["phi"]) > math.pi / 2) or np.any(h["alpha"] < 0) or np.any(h["alpha"] > 1.5))
+    trend = signals.amplitude_trend(t, h["beta"], window_s)
+    try:
+        freq = float(signals.dominant_frequency(t, h["beta"], window_s))
+    except ValueError:
+        freq = math.nan
+    return {
+        "beta_amplitude_rad": float(signals.steady_amplitude(t, h["beta"], window_s)),
+        "phi_amplitude_rad": float(signals.steady_amplitude(t, h["phi"], window_s)),
+        "frequency_rad_s": freq,
+        "theta_mean_offset_rad": float(signals.steady_mean(t, h["theta"], window_s) - theta0),
+        "beta_trend": trend.kind,
+        "beta_growth_rate_1_s": trend.growth_rate,
+        "departed": departed,
+        "alpha_mean_end_deg": float(np.degrees(np.mean(h["alpha"][t >= t[-1] - window_s]))),
+        "V_mean_end_fps": float(np.mean(h["V"][t >= t[-1] - window_s])),
+        "window_s": float(window_s),
+        "surfaces_moved_rad": float(max((np.ptp(h[k]) for k in h if k not in ("t", *RECORD)), default=0.0)),
+    }
+
+
+def statement(result: dict, trim: dict) -> str:
+    """What JSBSim's simulation shows, in one sentence: sustained wing rock (the beta amplitude changes by
+    less than :data:`SUSTAINED_CHANGE` between the last two windows), a motion that still grows or decays, one
+    that settles (amplitude below :data:`SETTLED_RAD`, with where it settled), or a departure, each with the
+    unstable modes of JSBSim's linearisation at the trim."""
+    unstable = [complex(*z) if isinstance(z, list) else complex(z) for z in trim["jsbsim_eigenvalues"]]
+    modes = ", ".join(f"{z.real:.4f}{z.imag:+.4f}j 1/s" for z in unstable if z.real > 1e-6 and z.imag >= 0) or "none"
+    where = f"alpha {result['alpha_mean_end_deg']:.2f} deg and V {result['V_mean_end_fps']:.1f} ft/s at the end"
+    left = abs(result["alpha_mean_end_deg"] - trim["alpha0_deg"]) > 0.5
+    if left:
+        where += " (the longitudinal motion left the trim)"
+    if result["departed"]:
+        return f"departs (|phi| > 90 deg or alpha outside 0-90 deg); unstable modes at the trim: {modes}"
+    if result["beta_amplitude_rad"] < SETTLED_RAD:
+        return f"no sustained oscillation: the motion settles, {where}; unstable modes at the trim: {modes}"
+    change = result["beta_growth_rate_1_s"] * result["window_s"]
+    amp = (
+        f"beta {result['beta_amplitude_rad']:.3f} rad, phi {result['phi_amplitude_rad']:.3f} rad at "
+        f"{result['frequency_rad_s']:.3f} rad/s, {where}"
+    )
+    if abs(change) <= SUSTAINED_CHANGE:
+        return f"sustained wing rock: {amp}"
+    return f"the oscillation still {'grows' if change > 0 else 'decays'} ({change:+.0%} in the last window): {amp}"

@@ -1,0 +1,44 @@
+"""The JSBSim configuration checked at start: the aircraft is found and its XML imports, so that a bad or
+unsupported file stops before any job with one line naming the file, the line and the element."""
+
+from __future__ import annotations
+
+from wingrock.errors import InputError
+from wingrock.jsbsim import fdm, xml_model
+
+__all__ = ["check_jsbsim_config"]
+
+
+def check_jsbsim_config(cfg: dict) -> str:
+    """Check the ``jsbsim`` configuration; returns the results folder name (the aircraft file's stem)."""
+    path = fdm.locate(str(cfg["aircraft"]))
+    xml_model.read_aero(path)
+    a = cfg["alpha0_deg"]
+    if not a["start"] < a["stop"]:
+        raise InputError(f"--config jsbsim.alpha0_deg={a}", "start must lie below stop")
+    hi, lo = cfg["speed_scan_fps"]
+    if not hi > lo:
+        raise InputError(
+            f"--config jsbsim.speed_scan_fps={cfg['speed_scan_fps']}",
+            "the scan runs from a higher speed down to a lower one",
+        )
+    sim = cfg["simulation"]
+    if not sim["window_s"] < sim["t_end_s"]:
+        raise InputError(
+            f"--config jsbsim.simulation.window_s={sim['window_s']}",
+            f"the measured window must be shorter than the simulation (t_end_s = {sim['t_end_s']})",
+        )
+    for angle in cfg["simulate_deg"]:
+        if round(angle, 1) != angle:
+            raise InputError(
+                f"--config jsbsim.simulate_deg={cfg['simulate_deg']}",
+                "angles have one decimal (they name the simulation files)",
+                angle,
+            )
+        if not a["start"] <= angle <= a["stop"]:
+            raise InputError(
+                f"--config jsbsim.simulate_deg={cfg['simulate_deg']}",
+                f"an angle lies outside jsbsim.alpha0_deg ({a['start']} to {a['stop']} deg)",
+                angle,
+            )
+    return path.stem

@@ -1,0 +1,134 @@
+"""The summary and report of a JSBSim aircraft: what the import held and dropped, the trims, the onset in
+JSBSim and in both frames with the budget, and JSBSim's open-loop simulations."""
+
+from __future__ import annotations
+
+import math
+
+from wingrock.outputs.files import markdown_table
+
+__all__ = ["summary", "report"]
+
+
+def _fmt(x, digits=4):
+    return "-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f"{x:.{digits}f}"
+
+
+def summary(model: dict, trims: dict, onsets: dict, sims: list[dict]) -> dict:
+    """summary.json of a JSBSim aircraft."""
+    first = {k: (v[0]["refined_deg"] if v else None) for k, v in onsets["onsets"].items()}
+    return {
+        "aircraft": model["aero"]["name"],
+        "source": model["source"],
+        "held_at_trim": model["aero"]["held"],
+        "open_loop": {k: model["open_loop"][k] for k in ("driven", "held", "throttle_gain", "removed")},
+        "trims": {
+            "count": len(trims["trims"]),
+            "alpha0_deg": [t["alpha0_deg"] for t in trims["trims"]],
+            "V_fps": [t["V_fps"] for t in trims["trims"]],
+            "failures": trims["failures"],
+        },
+        "onset_deg": first,
+        "crossings": onsets["onsets"],
+        "budget": onsets["budget"],
+        "reference_deg": onsets["reference_deg"],
+        "max_eigenvalue_gap_1_s": onsets["max_eigenvalue_gap"],
+        "statement": onsets["statement"],
+        "simulations": {f"{s['alpha0_deg']:.1f}": s for s in sims},
+    }
+
+
+def report(summary: dict) -> str:
+    """report/jsbsim.md."""
+    s = summary
+    lines = [f"# {s['aircraft']}: wing-rock onset in JSBSim and in the project's frames", ""]
+    lines += [
+        f"Source: `{s['source']}`; open-loop variant: the flight control system removed "
+        f"({'; '.join(s['open_loop']['removed']) or 'none'}), the primary surfaces driven by the trim's "
+        f"commands only ({', '.join(s['open_loop']['driven'])}), held at trim: "
+        f"{', '.join(s['open_loop']['held']) or 'none'}.",
+        "",
+    ]
+    lines += ["## What the frames hold at each trim", ""]
+    lines += markdown_table(["property", "held because"], [[f"`{k}`", v] for k, v in s["held_at_trim"].items()])
+    t = s["trims"]
+    if not t["count"]:
+        lines += ["", "## Trims (JSBSim's FGTrim, 1-g level flight)", "", f"{s['statement']}.", ""]
+        return "\n".join(lines)
+    lines += [
+        "",
+        f"## Trims (JSBSim's FGTrim, 1-g level flight, reference trim for the paper's frame at "
+        f"{s['reference_deg']:.2f} deg)",
+        "",
+        f"{t['count']} trims from {t['alpha0_deg'][0]:.2f} to {t['alpha0_deg'][-1]:.2f} deg, V from "
+        f"{t['V_fps'][0]:.1f} to {t['V_fps'][-1]:.1f} ft/s.",
+    ]
+    for f in t["failures"]:
+        lines.append(f"- no trim at {f['alpha0_deg']:.2f} deg: {f['reason']}")
+    lines += ["", "## Dutch-roll crossings (refined by trimming at the crossing)", ""]
+    rows = []
+    for frame, found in s["crossings"].items():
+        for o in found or [{"refined_deg": None, "kind": "no crossing"}]:
+            rows.append([frame, _fmt(o["refined_deg"]), o["kind"]])
+    lines += markdown_table(["frame", "alpha0 (deg)", "Re lambda_DR"], rows)
+    if s["max_eigenvalue_gap_1_s"] is not None:
+        lines += [
+            "",
+            f"Largest gap between the extended frame's and JSBSim's Dutch-roll eigenvalue over the trims: "
+            f"{s['max_eigenvalue_gap_1_s']:.2e} 1/s.",
+            "",
+        ]
+    else:
+        lines += ["", "No trim has a Dutch roll (an oscillatory lateral mode).", ""]
+    b = s["budget"]
+    lines += ["## Onset budget (first loss of Dutch-roll stability, on the trim grid)", ""]
+    if b["defined"]:
+        lines += [
+            f"The paper's frame has its onset at {_fmt(b['paper_deg'], 3)} deg, the extended frame at "
+            f"{_fmt(b['extended_deg'], 3)} deg: a shift of {_fmt(b['shift_deg'], 3)} deg, shared (Shapley "
+            "shares, which add up to the shift) as",
+            "",
+        ]
+        lines += markdown_table(["term", "share (deg)"], [[k, _fmt(v, 3)] for k, v in b["shares_deg"].items()])
+    else:
+        lines.append(
+            "The budget is not defined: one of the frames has no onset in the range "
+            f"(paper's frame {_fmt(b['paper_deg'], 3)}, extended {_fmt(b['extended_deg'], 3)} deg)."
+        )
+    lines += ["", "## JSBSim's open-loop simulations", ""]
+    rows = []
+    for key, r in s["simulations"].items():
+        if not r.get("trimmed", True):
+            rows.append([key, "-", "-", "-", "-", "-", r["statement"]])
+            continue
+        rows.append(
+            [
+                key,
+                _fmt(r["beta_amplitude_rad"]),
+                _fmt(r["phi_amplitude_rad"]),
+                _fmt(r["frequency_rad_s"]),
+                _fmt(r["theta_mean_offset_rad"]),
+                f"{r['surfaces_moved_rad']:.1e}",
+                r["statement"],
+            ]
+        )
+    lines += markdown_table(
+        [
+            "alpha0 (deg)",
+            "beta (rad)",
+            "phi (rad)",
+            "omega (rad/s)",
+            "theta mean - trim (rad)",
+            "surfaces moved (rad)",
+            "what JSBSim shows",
+        ],
+        rows,
+    )
+    lines += [
+        "",
+        "Amplitudes are half the peak-to-peak excursion over the last measured window; the project's own "
+        "simulations of the table model and the smooth fit, and the theory at the default order, are not "
+        "yet beside them (see docs/jsbsim.md).",
+        "",
+    ]
+    return "\n".join(lines)

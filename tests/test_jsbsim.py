@@ -1,0 +1,307 @@
+"""A real aircraft from JSBSim: the import of its XML against JSBSim's own forces, the open-loop variant, the
+trims, the project's extended frame against JSBSim's linearisation (eigenvalue and Hopf point), the onset
+budget, one-line errors for bad XML, and the outputs of the ``jsbsim`` target."""
+
+import json
+import math
+import textwrap
+
+import numpy as np
+import pytest
+
+from wingrock.errors import InputError
+from wingrock.jsbsim import analysis, check, fdm, lateral, xml_model
+from wingrock.outputs.files import read_table
+
+#: The altitude of the tests' trims (ft), as in config/config.yaml.
+ALTITUDE_FT = 10000.0
+
+
+@pytest.fixture(scope="module")
+def f16(tmp_path_factory):
+    """The imported F-16 and a study of its open-loop trims."""
+    imported = analysis.import_aircraft("f16", tmp_path_factory.mktemp("jsbsim"))
+    return imported, analysis.Study(imported["source"], imported["open_loop"], ALTITUDE_FT, 900.0, 80.0)
+
+
+def _xml(tmp_path, body, name="bad.xml"):
+    path = tmp_path / name
+    path.write_text(textwrap.dedent(body))
+    return path
+
+
+# --- tables and functions -------------------------------------------------------------------------
+
+
+def test_a_two_variable_table_is_bilinear_and_holds_its_end_values(tmp_path):
+    """On data of a plane the interpolation is exact; outside the breakpoints the end values hold (FGTable)."""
+    path = _xml(
+        tmp_path,
+        """\
+        <table>
+          <independentVar lookup="row">aero/alpha-rad</independentVar>
+          <independentVar lookup="column">aero/beta-rad</independentVar>
+          <tableData>
+                 -1.0  0.0  2.0
+            0.0  -3.0  0.0  6.0
+            1.0  -1.0  2.0  8.0
+            3.0   3.0  6.0 12.0
+          </tableData>
+        </table>
+        """,
+    )
+    doc = xml_model.parse_document(path)
+    table = xml_model.Table.parse(doc, doc.root)
+    r, c = np.array([0.25, 2.5, 1.0]), np.array([-0.5, 1.5, 0.0])
+    assert np.allclose(table(r, c), 2 * r + 3 * c, rtol=0, atol=1e-12)
+    assert table(10.0, 10.0) == pytest.approx(12.0) and table(-5.0, -5.0) == pytest.approx(-3.0)
+
+
+def test_the_imported_aerodynamics_give_jsbsims_own_forces_and_moments(f16):
+    """At a state away from trim (sideslip, roll and yaw rates) the project's evaluation of the F-16's
+    functions and tables, with JSBSim's wind-to-body rotation and the moment transfer to the c.g., gives the
+    body forces and moments JSBSim itself computes."""
+    imported, study = f16
+    trim = study.trim(36.0)
+    session = study.session
+    session.fdm["ic/beta-deg"] = 4.0
+    session.fdm["ic/p-rad_sec"] = 0.2
+    session.fdm["ic/r-rad_sec"] = -0.1
+    with fdm.captured():
+        session.fdm.run_ic()
+    s = session.fdm
+    state = {
+        "alpha": s["aero/alpha-rad"],
+        "beta": s["aero/beta-rad"],
+        "p": s["velocities/p-aero-rad_sec"],
+        "q": s["velocities/q-aero-rad_sec"],
+        "r": s["velocities/r-aero-rad_sec"],
+        "V": s["velocities/vt-fps"],
+        "qbar": s["aero/qbar-psf"],
+        "alphadot": 0.0,
+        "betadot": 0.0,
+    }
+    held = {p: s[p] for p in trim["held"]}
+    cg = np.array([s["inertia/cg-x-in"], s["inertia/cg-y-in"], s["inertia/cg-z-in"]]) / 12.0
+    force, moment = study.aero.body_loads(state, held, cg)
+    jsb_force = [s[f"forces/fb{c}-aero-lbs"] for c in "xyz"]
+    jsb_moment = [s[f"moments/{c}-aero-lbsft"] for c in "lmn"]
+    assert abs(state["beta"]) > 0.05 and abs(jsb_force[1]) > 100.0  # a real sideslip with a real side force
+    assert np.allclose(force, jsb_force, rtol=1e-9, atol=1e-6)
+    assert np.allclose(moment, jsb_moment, rtol=1e-9, atol=1e-5)
+
+
+# --- open loop and trims ----------------------------------------------------------------------------
+
+
+def test_the_open_loop_variant_keeps_its_surfaces_at_trim_where_the_original_moves_them(f16):
+    """Under a sideslip disturbance the open-loop variant's surfaces do not move; the original F-16's flight
+    control system moves them at once (so the check can fail)."""
+    imported, study = f16
+    study.trim(38.0)
+    study.session.disturb(3.0)
+    record = analysis.record_for(imported["open_loop"])
+    surfaces = [k for k in record if k not in analysis.RECORD]
+    assert {"elevator-pos-rad", "aileron-pos-rad", "rudder-pos-rad", "lef-pos-rad"} <= set(surfaces)
+    open_loop = study.session.run(10.0, record)
+    assert np.ptp(open_loop["beta"]) > 0.01
+    for surface in surfaces:
+        assert np.ptp(open_loop[surface]) == 0.0
+    closed = fdm.Session(study.source.parent.parent, study.source.stem)
+    closed.set_condition(open_loop["V"][0], ALTITUDE_FT, 38.0, beta_deg=3.0)
+    closed_loop = closed.run(10.0, record)
+    assert max(np.ptp(closed_loop[s]) for s in ("aileron-pos-rad", "rudder-pos-rad")) > 1e-3
+
+
+def test_the_trims_are_jsbsims_one_g_level_trims_at_the_asked_angle(f16):
+    imported, study = f16
+    trims = [study.trim(a) for a in (22.0, 32.0, 42.0)]
+    for a, t in zip((22.0, 32.0, 42.0), trims):
+        assert math.degrees(t["alpha_rad"]) == pytest.approx(a, abs=1e-3)
+        assert abs(t["gamma_rad"]) < 1e-6 and abs(t["qdot"]) < 1e-4
+        # 1 g: the aerodynamic and thrust forces carry the weight (JSBSim's gravity less Earth's rotation)
+        assert t["g_eff_fps2"] == pytest.approx(t["g_fps2"], rel=5e-3)
+    speeds = [t["V_fps"] for t in trims]
+    assert speeds[0] > speeds[1] > speeds[2]  # V falls as alpha0 grows
+
+
+def test_a_trim_out_of_reach_says_why(f16):
+    imported, study = f16
+    with pytest.raises(fdm.TrimFailed, match="no 1-g level trim at alpha0 = 85 deg"):
+        study.trim(85.0)
+
+
+# --- the frames against JSBSim's linearisation -------------------------------------------------------
+
+
+@pytest.mark.parametrize("alpha0", [20.0, 30.0, 34.0, 36.0, 40.0, 45.0])
+def test_the_extended_frame_has_jsbsims_dutch_roll_eigenvalue(f16, alpha0):
+    """Within 1e-3 1/s of JSBSim's FGLinearization at every trim; the paper's frame is far from it, so
+    the additions matter."""
+    imported, study = f16
+    trim = study.trim(alpha0)
+    jsb = study.dutch_roll(alpha0, "jsbsim", trim)
+    ext = study.dutch_roll(alpha0, frozenset(lateral.TERMS), trim)
+    paper = study.dutch_roll(alpha0, frozenset(), trim)
+    assert abs(ext - jsb) < 1e-3
+    assert abs(paper - jsb) > 1e-2
+
+
+def test_the_extended_frame_has_jsbsims_hopf_points(f16):
+    """The loss and the recovery of Dutch-roll stability within 0.05 deg of JSBSim's."""
+    imported, study = f16
+    ref = study.trim(35.0)
+    for lo, hi in ((34.0, 36.0), (43.0, 45.0)):
+        jsb = study.refine(lo, hi, "jsbsim", ref)
+        ext = study.refine(lo, hi, frozenset(lateral.TERMS), ref)
+        assert lo < jsb < hi
+        assert abs(ext - jsb) < 0.05
+
+
+def test_the_frame_without_additions_has_no_side_force(f16):
+    """The paper's frame (Eq. 7): beta' = p sin(alpha0) - r cos(alpha0) + (g/V) cos(alpha0) phi exactly."""
+    imported, study = f16
+    trim = study.trim(30.0)
+    A = lateral.frame_matrix(study.aero, trim, trim, ())
+    a0 = trim["alpha_rad"]
+    assert np.allclose(A[0], [0.0, math.sin(a0), -math.cos(a0), trim["g_eff_fps2"] / trim["V_fps"] * math.cos(a0)])
+    assert np.allclose(A[3], [0.0, 1.0, math.tan(a0), 0.0])
+
+
+# --- the budget --------------------------------------------------------------------------------------
+
+
+def test_shapley_shares_of_an_additive_value_are_the_single_effects():
+    effects = {"side_force": 1.0, "axial_force": -0.5, "flight_condition": 0.25, "moment_transfer": 2.0}
+    shares = lateral.shapley(lambda s: sum(effects[p] for p in s))
+    assert shares == pytest.approx(effects)
+
+
+def test_shapley_shares_split_an_interaction_equally_and_add_up():
+    def value(s):
+        return 3.0 * ("side_force" in s and "moment_transfer" in s) + 1.0 * ("axial_force" in s)
+
+    shares = lateral.shapley(value)
+    assert shares["side_force"] == pytest.approx(1.5) and shares["moment_transfer"] == pytest.approx(1.5)
+    assert shares["flight_condition"] == pytest.approx(0.0)
+    assert sum(shares.values()) == pytest.approx(value(frozenset(lateral.TERMS)) - value(frozenset()))
+
+
+# --- bad input ---------------------------------------------------------------------------------------
+
+
+def test_a_file_that_is_not_xml_stops_at_its_line(tmp_path):
+    path = _xml(tmp_path, "<fdm_config>\n <metrics>\n  <wingarea>300</wingarea>\n </metric>\n</fdm_config>\n")
+    with pytest.raises(xml_model.XmlError) as err:
+        xml_model.read_aero(path)
+    assert str(err.value).startswith(f"{path}:4: not well-formed XML") and "\n" not in str(err.value)
+
+
+GOOD_METRICS = """\
+<fdm_config name="test">
+ <metrics>
+  <wingarea unit="FT2"> 300 </wingarea>
+  <wingspan unit="FT"> 30 </wingspan>
+  <chord unit="FT"> 11 </chord>
+  <location name="AERORP" unit="IN"> <x> 0 </x> <y> 0 </y> <z> 0 </z> </location>
+ </metrics>
+ <aerodynamics>
+  <axis name="ROLL">
+   <function name="aero/coefficient/Clb">
+    {body}
+   </function>
+  </axis>
+ </aerodynamics>
+</fdm_config>
+"""
+
+
+def test_an_unsupported_function_element_is_named_with_its_file_and_line(tmp_path):
+    body = "<ifthen><value>1</value><value>2</value><value>3</value></ifthen>"
+    path = _xml(tmp_path, GOOD_METRICS.format(body=body))
+    with pytest.raises(xml_model.XmlError) as err:
+        xml_model.read_aero(path)
+    assert str(err.value).startswith(f"{path}:11: <ifthen> is a function element this import does not support")
+
+
+def test_a_missing_reference_point_and_a_non_number_are_named(tmp_path):
+    path = _xml(tmp_path, GOOD_METRICS.replace('name="AERORP"', 'name="EYEPOINT"').format(body="<value>1</value>"))
+    with pytest.raises(xml_model.XmlError, match=r":2: <metrics> has no <location name=\"AERORP\">"):
+        xml_model.read_aero(path)
+    path = _xml(tmp_path, GOOD_METRICS.format(body="<value>one</value>"), "nan.xml")
+    with pytest.raises(xml_model.XmlError, match=r"nan.xml:11: <value> holds no number \(one\)"):
+        xml_model.read_aero(path)
+
+
+def test_the_configuration_is_checked_before_any_job(tmp_path):
+    cfg = {
+        "aircraft": "f16",
+        "altitude_ft": 10000,
+        "alpha0_deg": {"start": 20, "stop": 50, "step": 1},
+        "reference_deg": "auto",
+        "speed_scan_fps": [900, 80],
+        "simulate_deg": [36],
+        "simulation": {"t_end_s": 600, "beta0_deg": 1.0, "window_s": 60},
+    }
+    assert check.check_jsbsim_config(cfg) == "f16"
+    with pytest.raises(InputError, match="jsbsim:no_such_aircraft: no such aircraft"):
+        check.check_jsbsim_config({**cfg, "aircraft": "no_such_aircraft"})
+    with pytest.raises(InputError, match="an angle lies outside"):
+        check.check_jsbsim_config({**cfg, "simulate_deg": [60]})
+    bad = _xml(tmp_path, GOOD_METRICS.format(body="<value>one</value>"))
+    with pytest.raises(xml_model.XmlError, match=r"bad.xml:11: <value> holds no number"):
+        check.check_jsbsim_config({**cfg, "aircraft": str(bad)})
+
+
+# --- the jsbsim target -------------------------------------------------------------------------------
+
+
+def test_the_jsbsim_target_writes_its_outputs_with_their_keys_and_columns(jsbsim_build):
+    res = jsbsim_build / "results" / "f16"
+    linear = read_table(res / "jsbsim" / "linear.csv")
+    frames = ("jsbsim", "extended", "paper")
+    assert set(linear) == {"alpha0_deg", "V_fps", "theta_rad", "rho_slug_ft3", "mach"} | {
+        f"{f}_{p}" for f in frames for p in ("re", "im")
+    }
+    assert np.allclose(linear["alpha0_deg"], np.arange(30.0, 47.0, 2.0))
+    assert np.nanmax(np.abs(linear["jsbsim_re"] - linear["extended_re"])) < 1e-3
+    summary = json.loads((res / "summary.json").read_text())
+    assert set(summary) >= {"onset_deg", "crossings", "budget", "held_at_trim", "open_loop", "simulations", "trims"}
+    onsets = summary["crossings"]
+    assert [o["kind"] for o in onsets["jsbsim"]] == ["loss", "recovery"]
+    for ext, jsb in zip(onsets["extended"], onsets["jsbsim"]):
+        assert abs(ext["refined_deg"] - jsb["refined_deg"]) < 0.05
+    budget = summary["budget"]
+    assert sum(budget["shares_deg"].values()) == pytest.approx(budget["shift_deg"], abs=1e-9)
+    assert budget["shift_deg"] == pytest.approx(budget["extended_deg"] - budget["paper_deg"])
+    sim = summary["simulations"]["38.0"]
+    assert sim["surfaces_moved_rad"] == 0.0
+    assert set(sim) >= {
+        "beta_amplitude_rad",
+        "phi_amplitude_rad",
+        "frequency_rad_s",
+        "theta_mean_offset_rad",
+        "statement",
+        "jsbsim_eigenvalues",
+    }
+    report = (res / "report" / "jsbsim.md").read_text()
+    assert f"{summary['max_eigenvalue_gap_1_s']:.2e} 1/s" in report
+    assert f"{budget['shift_deg']:.3f} deg" in report
+    for name in ("fig_jsbsim_linear", "fig_jsbsim_histories"):
+        for ext in ("png", "pdf", "csv"):
+            assert (res / "figures" / f"{name}.{ext}").stat().st_size > 0
+
+
+def test_the_docs_table_of_the_package_aircraft_is_the_surveys():
+    """docs/jsbsim-aircraft.md holds what ``python -m wingrock.jsbsim.survey`` prints for the installed package."""
+    from pathlib import Path
+
+    from wingrock.jsbsim import survey
+
+    rows = survey.survey()
+    page = (Path(__file__).resolve().parents[1] / "docs" / "jsbsim-aircraft.md").read_text()
+    assert survey.markdown(rows) in page
+    by_name = {r["aircraft"]: r for r in rows}
+    assert by_name["f16"]["analysable"] and by_name["f16"]["lateral_alpha_max_deg"] == pytest.approx(45.0, abs=0.1)
+    assert not by_name["blank"]["imports"] and "blank.xml:1:" in by_name["blank"]["error"]
+    assert "lateral tables end below" in " ".join(by_name["c172p"]["lacks"])

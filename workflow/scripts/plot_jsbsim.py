@@ -1,0 +1,25 @@
+"""Rule plot_jsbsim: fig_jsbsim_linear and fig_jsbsim_histories (wingrock.jsbsim.figures)."""
+
+from pathlib import Path
+
+import numpy as np
+
+from wingrock.jsbsim import figures
+from wingrock.outputs.files import read_json, read_table, write_table
+from wingrock.pipeline import run_step
+
+
+def main(sm):
+    linear_stem, histories_stem = (str(Path(out[0]).with_suffix("")) for out in (sm.output.linear, sm.output.histories))
+    linear = read_table(sm.input.linear)
+    figures.fig_jsbsim_linear(linear, read_json(sm.input.onsets), linear_stem)
+    write_table(f"{linear_stem}.csv", linear)
+    histories = {Path(p).stem: read_table(p) for p in sm.input.sims}
+    figures.fig_jsbsim_histories(histories, histories_stem)
+    columns = {}
+    for angle, h in sorted(histories.items(), key=lambda kv: float(kv[0])):
+        columns.update({f"t_{angle}": h["t"], f"beta_{angle}": h["beta"], f"phi_{angle}": h["phi"]})
+    write_table(f"{histories_stem}.csv", {k: np.asarray(v) for k, v in columns.items()})
+
+
+run_step(main, snakemake)  # noqa: F821 - injected by Snakemake
