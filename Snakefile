@@ -50,7 +50,7 @@ rule study:
 rule jsbsim:
     """A JSBSim aircraft (config key jsbsim): onsets in both frames against JSBSim's own; not in `all`."""
     input:
-        f"{JSB_RES}/summary.json",
+        f"{JSB}/summary.json",
         f"{JSB_RES}/report/jsbsim.md",
         rules.plot_jsbsim.output,
 

@@ -159,20 +159,99 @@ def test_the_extended_frame_has_jsbsims_hopf_points(f16):
 
 
 def test_the_frame_without_additions_has_no_side_force(f16):
-    """The paper's frame (Eq. 7): beta' = p sin(alpha0) - r cos(alpha0) + (g/V) cos(alpha0) phi exactly."""
+    """The paper's frame (Eq. 7): beta' = p sin(alpha0) - r cos(alpha0) + (g/V) cos(alpha0) phi and phi' = p
+    exactly."""
     imported, study = f16
     trim = study.trim(30.0)
     A = lateral.frame_matrix(study.aero, trim, trim, ())
     a0 = trim["alpha_rad"]
     assert np.allclose(A[0], [0.0, math.sin(a0), -math.cos(a0), trim["g_eff_fps2"] / trim["V_fps"] * math.cos(a0)])
-    assert np.allclose(A[3], [0.0, 1.0, math.tan(a0), 0.0])
+    assert np.allclose(A[3], [0.0, 1.0, 0.0, 0.0])
+
+
+# --- the smooth fit and the project's own simulations ---------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def fitted_38(f16, tmp_path_factory):
+    from wingrock.jsbsim import fit
+
+    imported, study = f16
+    trim, reference = study.trim(38.0), study.trim(35.0)
+    fitted = fit.fit_moments(study.aero, trim, reference)
+    path = fit.write_data_file(
+        tmp_path_factory.mktemp("fit") / "f16_38.txt", fitted, study.aero, reference, 38.0, str(study.source)
+    )
+    return study, trim, reference, fitted, path
+
+
+def test_the_smooth_model_is_the_projects_full_model_of_the_fitted_data_file(fitted_38):
+    """Two independent routes to one right-hand side: the fit's polynomials evaluated in the paper's frame
+    (wingrock.jsbsim.motion) and the project's sympy derivation (wingrock.model.eom.full_model) of the data
+    file the fit writes, with its unit conversions."""
+    import sympy as sp
+
+    from wingrock.inputs import aircraft
+    from wingrock.jsbsim import motion
+    from wingrock.model import eom
+
+    study, trim, reference, fitted, path = fitted_38
+    ac = aircraft.parse(path)
+    rhs = sp.lambdify([eom.a0, *eom.Y], list(eom.full_model(ac)))
+    frame = motion.PaperFrame(study.aero, trim, reference, fitted)
+    rng = np.random.default_rng(20261220)
+    for y in rng.normal(0.0, 0.1, (5, 6)):
+        ours, project = np.array(frame(0.0, y)), np.array(rhs(trim["alpha_rad"], *y), dtype=float)
+        assert np.allclose(ours, project, rtol=1e-7, atol=1e-10)
+
+
+def test_the_fit_keeps_the_tables_dutch_roll_and_reports_its_residuals(fitted_38):
+    from wingrock.jsbsim import fit
+
+    study, trim, reference, fitted, path = fitted_38
+    table = lateral.dutch_roll(lateral.frame_matrix(study.aero, trim, reference, ()))
+    frame_of_fit = frame_matrix_of_fit(study, trim, reference, fitted)
+    assert abs(lateral.dutch_roll(frame_of_fit) - table) < 1e-3
+    for _moment, parts in fitted.items():
+        for _part, f in parts.items():
+            assert 0.0 <= f["rms"] <= f["max"] <= f["range"]
+            assert [b["beta_to_rad"] for b in f["bands"]][-1] == pytest.approx(fit.BOX["beta_rad"])
+
+
+def frame_matrix_of_fit(study, trim, reference, fitted):
+    """The fitted paper's frame linearised by central differences of its right-hand side (lateral block)."""
+    from wingrock.jsbsim import motion
+
+    frame = motion.PaperFrame(study.aero, trim, reference, fitted)
+    idx = [0, 3, 5, 1]  # beta, p, r, phi of y = (beta, phi, theta, p, q, r)
+    A = np.zeros((4, 4))
+    for j, k in enumerate(idx):
+        dy = np.zeros(6)
+        dy[k] = 1e-7
+        A[:, j] = (np.array(frame(0.0, dy))[idx] - np.array(frame(0.0, -dy))[idx]) / 2e-7
+    return A
+
+
+def test_the_paper_frame_of_the_tables_at_rest_stays_at_rest(f16):
+    """The trim is an equilibrium of the project's table model (the trim's pitching moment taken off)."""
+    from wingrock.jsbsim import motion
+
+    imported, study = f16
+    frame = motion.PaperFrame(study.aero, study.trim(38.0), study.trim(35.0))
+    assert np.allclose(frame(0.0, np.zeros(6)), 0.0, atol=1e-12)
 
 
 # --- the budget --------------------------------------------------------------------------------------
 
 
 def test_shapley_shares_of_an_additive_value_are_the_single_effects():
-    effects = {"side_force": 1.0, "axial_force": -0.5, "flight_condition": 0.25, "moment_transfer": 2.0}
+    effects = {
+        "side_force": 1.0,
+        "axial_force": -0.5,
+        "flight_condition": 0.25,
+        "moment_transfer": 2.0,
+        "euler_kinematics": -1.5,
+    }
     shares = lateral.shapley(lambda s: sum(effects[p] for p in s))
     assert shares == pytest.approx(effects)
 
@@ -183,7 +262,7 @@ def test_shapley_shares_split_an_interaction_equally_and_add_up():
 
     shares = lateral.shapley(value)
     assert shares["side_force"] == pytest.approx(1.5) and shares["moment_transfer"] == pytest.approx(1.5)
-    assert shares["flight_condition"] == pytest.approx(0.0)
+    assert shares["flight_condition"] == pytest.approx(0.0) and shares["euler_kinematics"] == pytest.approx(0.0)
     assert sum(shares.values()) == pytest.approx(value(frozenset(lateral.TERMS)) - value(frozenset()))
 
 
@@ -265,8 +344,17 @@ def test_the_jsbsim_target_writes_its_outputs_with_their_keys_and_columns(jsbsim
     }
     assert np.allclose(linear["alpha0_deg"], np.arange(30.0, 47.0, 2.0))
     assert np.nanmax(np.abs(linear["jsbsim_re"] - linear["extended_re"])) < 1e-3
-    summary = json.loads((res / "summary.json").read_text())
-    assert set(summary) >= {"onset_deg", "crossings", "budget", "held_at_trim", "open_loop", "simulations", "trims"}
+    summary = json.loads((res / "jsbsim" / "summary.json").read_text())
+    assert set(summary) >= {
+        "onset_deg",
+        "crossings",
+        "budget",
+        "held_at_trim",
+        "open_loop",
+        "simulations",
+        "trims",
+        "paper_frame_models",
+    }
     onsets = summary["crossings"]
     assert [o["kind"] for o in onsets["jsbsim"]] == ["loss", "recovery"]
     for ext, jsb in zip(onsets["extended"], onsets["jsbsim"]):
@@ -284,7 +372,15 @@ def test_the_jsbsim_target_writes_its_outputs_with_their_keys_and_columns(jsbsim
         "statement",
         "jsbsim_eigenvalues",
     }
+    models = summary["paper_frame_models"]["38.0"]
+    assert set(models) >= {"dutch_roll", "fit", "theory", "simulations", "reference_deg"}
+    assert set(models["simulations"]) == {"table", "fit"} and "statement" in models["theory"]
+    assert (res / "jsbsim" / "fit" / "38.0.txt").read_text().rstrip().endswith("[end]")
+    history = read_table(res / "jsbsim" / "models" / "38.0.csv")
+    assert set(history) == {"t", *(f"{c}_{m}" for m in ("table", "fit") for c in ("beta", "phi", "theta"))}
     report = (res / "report" / "jsbsim.md").read_text()
+    assert "## JSBSim beside the project's models (the paper's frame)" in report
+    assert models["theory"]["statement"] in report
     assert f"{summary['max_eigenvalue_gap_1_s']:.2e} 1/s" in report
     assert f"{budget['shift_deg']:.3f} deg" in report
     for name in ("fig_jsbsim_linear", "fig_jsbsim_histories"):
@@ -305,3 +401,15 @@ def test_the_docs_table_of_the_package_aircraft_is_the_surveys():
     assert by_name["f16"]["analysable"] and by_name["f16"]["lateral_alpha_max_deg"] == pytest.approx(45.0, abs=0.1)
     assert not by_name["blank"]["imports"] and "blank.xml:1:" in by_name["blank"]["error"]
     assert "lateral tables end below" in " ".join(by_name["c172p"]["lacks"])
+
+
+def test_jsbsims_modes_are_named_by_their_eigenvectors(f16):
+    """At 40 deg the F-16's open-loop trim has an unstable Dutch roll (the lateral block's oscillatory pair) and
+    a longitudinal divergence (an eigenvalue the lateral block does not have)."""
+    imported, study = f16
+    trim = study.trim(40.0)
+    lateral_ev = np.linalg.eigvals(np.array(trim["jsbsim_lateral"]))
+    names = {m["mode"]: complex(*m["eigenvalue"]) for m in trim["jsbsim_modes"]}
+    assert abs(names["Dutch roll"] - lateral.dutch_roll(np.array(trim["jsbsim_lateral"]))) < 1e-9
+    divergence = names["longitudinal divergence"]
+    assert divergence.real > 0 and np.min(np.abs(lateral_ev - divergence)) > 1e-3

@@ -15,10 +15,13 @@ def main(sm):
     figures.fig_jsbsim_linear(linear, read_json(sm.input.onsets), linear_stem)
     write_table(f"{linear_stem}.csv", linear)
     histories = {Path(p).stem: read_table(p) for p in sm.input.sims}
-    figures.fig_jsbsim_histories(histories, histories_stem)
+    models = {Path(p).stem: read_table(p) for p in sm.input.models}
+    figures.fig_jsbsim_histories(histories, models, histories_stem)
     columns = {}
     for angle, h in sorted(histories.items(), key=lambda kv: float(kv[0])):
         columns.update({f"t_{angle}": h["t"], f"beta_{angle}": h["beta"], f"phi_{angle}": h["phi"]})
+        m = models[angle]
+        columns.update({f"t_model_{angle}": m["t"], **{f"{k}_{angle}": m[k] for k in m if k != "t"}})
     write_table(f"{histories_stem}.csv", {k: np.asarray(v) for k, v in columns.items()})
 
 

@@ -31,8 +31,9 @@ def main(sm):
         V_trim_fps=trim["V_fps"],
         theta_trim_rad=trim["theta_rad"],
         jsbsim_eigenvalues=[[complex(z).real, complex(z).imag] for z in trim["jsbsim_eigenvalues"]],
+        jsbsim_modes=trim["jsbsim_modes"],
     )
-    result["statement"] = analysis.statement(result, {**trim, "jsbsim_eigenvalues": result["jsbsim_eigenvalues"]})
+    result["statement"] = analysis.statement(result, trim)
     write_json(result, sm.output.json)
     log.info("%.1f deg: %s", alpha0, result["statement"])
 

@@ -9,7 +9,10 @@ from wingrock.pipeline import run_step
 
 def main(sm):
     sims = [read_json(p) for p in sm.input.sims]
-    summary = report.summary(read_json(sm.input.model), read_json(sm.input.trims), read_json(sm.input.onsets), sims)
+    models = [read_json(p) for p in sm.input.models]
+    summary = report.summary(
+        read_json(sm.input.model), read_json(sm.input.trims), read_json(sm.input.onsets), sims, models
+    )
     write_json(summary, sm.output.summary)
     Path(sm.output.report).parent.mkdir(parents=True, exist_ok=True)
     Path(sm.output.report).write_text(report.report(summary), encoding="utf-8")

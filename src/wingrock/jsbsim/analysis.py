@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import brentq
 
-from wingrock.jsbsim import fdm, lateral, openloop, xml_model
+from wingrock.jsbsim import catalog, fdm, lateral, openloop, xml_model
 from wingrock.numerics import signals
 
 __all__ = [
@@ -21,6 +21,8 @@ __all__ = [
     "RECORD",
     "record_for",
     "statement",
+    "measure_frame",
+    "frame_models",
     "SUSTAINED_CHANGE",
     "SETTLED_RAD",
 ]
@@ -54,7 +56,7 @@ def record_for(open_loop: dict) -> dict:
 def import_aircraft(spec: str, out_dir: str | Path) -> dict:
     """Import the JSBSim aircraft ``spec`` (name or path): the aerodynamics (checked, with the inventory of
     what the frames hold) and the open-loop variant written into ``out_dir``."""
-    src = fdm.locate(spec)
+    src = catalog.locate(spec)
     aero = xml_model.read_aero(src)
     ol = openloop.write_open_loop(src, Path(out_dir) / f"{src.stem}_openloop", aero)
     return {"source": str(src), "aero": aero.to_dict(), "open_loop": dict(ol)}
@@ -96,6 +98,7 @@ class Study:
                 "holds": t.holds,
                 "jsbsim_lateral": t.lateral().tolist(),
                 "jsbsim_eigenvalues": sorted(np.linalg.eigvals(t.A).tolist(), key=lambda z: (-z.real, z.imag)),
+                "jsbsim_modes": t.modes(),
             }
         return self._trims[key]
 
@@ -150,8 +153,8 @@ def statement(result: dict, trim: dict) -> str:
     less than :data:`SUSTAINED_CHANGE` between the last two windows), a motion that still grows or decays, one
     that settles (amplitude below :data:`SETTLED_RAD`, with where it settled), or a departure, each with the
     unstable modes of JSBSim's linearisation at the trim."""
-    unstable = [complex(*z) if isinstance(z, list) else complex(z) for z in trim["jsbsim_eigenvalues"]]
-    modes = ", ".join(f"{z.real:.4f}{z.imag:+.4f}j 1/s" for z in unstable if z.real > 1e-6 and z.imag >= 0) or "none"
+    unstable = [m for m in trim["jsbsim_modes"] if m["eigenvalue"][0] > 1e-6]
+    modes = ", ".join(f"{m['mode']} {m['eigenvalue'][0]:.4f}{m['eigenvalue'][1]:+.4f}j 1/s" for m in unstable) or "none"
     where = f"alpha {result['alpha_mean_end_deg']:.2f} deg and V {result['V_mean_end_fps']:.1f} ft/s at the end"
     left = abs(result["alpha_mean_end_deg"] - trim["alpha0_deg"]) > 0.5
     if left:
@@ -168,3 +171,120 @@ def statement(result: dict, trim: dict) -> str:
     if abs(change) <= SUSTAINED_CHANGE:
         return f"sustained wing rock: {amp}"
     return f"the oscillation still {'grows' if change > 0 else 'decays'} ({change:+.0%} in the last window): {amp}"
+
+
+def measure_frame(h: dict, window_s: float) -> dict:
+    """The measurements of one of the project's simulations (:mod:`wingrock.jsbsim.motion`), as for
+    JSBSim's, with a one-sentence statement; a run that left the frame's range says when."""
+    if h["left_at_s"] is not None or h["t"][-1] < 2 * window_s:
+        when = h["left_at_s"] if h["left_at_s"] is not None else h["t"][-1]
+        return {"left_at_s": when, "statement": f"leaves |phi|, |theta| < 90 deg at t = {when:.1f} s"}
+    t = h["t"]
+    trend = signals.amplitude_trend(t, h["beta"], window_s)
+    try:
+        freq = float(signals.dominant_frequency(t, h["beta"], window_s))
+    except ValueError:
+        freq = math.nan
+    out = {
+        "left_at_s": None,
+        "beta_amplitude_rad": float(signals.steady_amplitude(t, h["beta"], window_s)),
+        "phi_amplitude_rad": float(signals.steady_amplitude(t, h["phi"], window_s)),
+        "frequency_rad_s": freq,
+        "theta_mean_offset_rad": float(signals.steady_mean(t, h["theta"], window_s)),
+        "beta_trend": trend.kind,
+        "beta_growth_rate_1_s": trend.growth_rate,
+    }
+    change = trend.growth_rate * window_s if math.isfinite(trend.growth_rate) else 0.0
+    if out["beta_amplitude_rad"] < SETTLED_RAD:
+        out["statement"] = "the oscillation decays"
+    elif abs(change) <= SUSTAINED_CHANGE:
+        out["statement"] = (
+            f"sustained cycle: beta {out['beta_amplitude_rad']:.3f} rad, phi "
+            f"{out['phi_amplitude_rad']:.3f} rad at {freq:.3f} rad/s"
+        )
+    else:
+        out["statement"] = (
+            f"the oscillation still {'grows' if change > 0 else 'decays'} ({change:+.0%} in the last window)"
+        )
+    return out
+
+
+def _refusal(nf_model, alpha0_deg: float) -> str:
+    """Why the reduction engine refuses the fitted frame at alpha0 (its own words)."""
+    from wingrock.model import eom
+    from wingrock.reduction import higher_order, normal_form
+
+    field = nf_model.field(alpha0_deg)
+    J = field.jacobian()
+    idx = higher_order.LATERAL_Y_INDEX
+    try:
+        omega = higher_order.dutch_roll(np.linalg.eigvals(J[np.ix_(idx, idx)])).imag
+        normal_form.hopf_normal_form(field, order=nf_model.order, index=eom.Y.index(eom.beta), omega_guess=omega)
+    except (normal_form.ReductionError, ValueError, np.linalg.LinAlgError) as err:
+        return str(err)
+    return "no reason given"
+
+
+def frame_models(study: Study, alpha0_deg: float, reference_deg: float, sim: dict, data_file) -> tuple[dict, dict]:
+    """The paper's frame at one angle: the local fit (written to ``data_file``) with its residuals, the theory
+    at the default order of the fitted data file, and the project's simulations of the table model and of the
+    fit. Returns (results, histories)."""
+    from wingrock.inputs import aircraft
+    from wingrock.jsbsim import fit, motion
+    from wingrock.model import parametric
+    from wingrock.reduction import higher_order, orders
+
+    trim, reference = study.trim(alpha0_deg), study.trim(reference_deg)
+    fitted = fit.fit_moments(study.aero, trim, reference)
+    fit.write_data_file(data_file, fitted, study.aero, reference, alpha0_deg, str(study.source))
+    ac = aircraft.parse(data_file)
+    order = orders.ORDERS[orders.BEST]
+    model = parametric.ParametricModel.derive(ac, order)
+    nf_model = higher_order.AircraftNormalForm(ac, order, model)
+    nf = nf_model.normal_form(alpha0_deg)
+    steady = nf_model.steady(alpha0_deg)
+    table_dr = lateral.dutch_roll(lateral.frame_matrix(study.aero, trim, reference, ()))
+    fit_dr = complex(model.dutch_roll(math.radians(alpha0_deg)))
+    theory = {
+        "order": order,
+        "mu": None if nf is None else float(nf.mu),
+        "p1": None if nf is None else float(nf.p1),
+        **steady,
+        "statement": (
+            "the reduction refuses at this angle"
+            if nf is None
+            else f"limit cycle: beta {steady['beta_amp']:.3f} rad, phi {steady['phi_amp']:.3f} rad at "
+            f"{steady['lateral_freq']:.3f} rad/s"
+            if steady["limit_cycle"]
+            else f"no stable cycle at order {order} (p1 = {nf.p1:+.3f}{': subcritical' if nf.p1 > 0 else ''})"
+        ),
+    }
+    histories, sims = {}, {}
+    for name, frame in (
+        ("table", motion.PaperFrame(study.aero, trim, reference)),
+        ("fit", motion.PaperFrame(study.aero, trim, reference, fitted)),
+    ):
+        h = motion.simulate(frame, math.radians(sim["beta0_deg"]), sim["t_end_s"])
+        histories[name] = h
+        sims[name] = measure_frame(h, sim["window_s"])
+    residuals = {
+        m: {part: {k: v for k, v in f.items() if k != "terms"} for part, f in parts.items()}
+        for m, parts in fitted.items()
+    }
+    results = {
+        "alpha0_deg": alpha0_deg,
+        "reference_deg": reference["alpha0_deg"],
+        "dutch_roll": {"table": [table_dr.real, table_dr.imag], "fit": [fit_dr.real, fit_dr.imag]},
+        "fit": {
+            "box": dict(fit.BOX),
+            "alpha_degree": fit.ALPHA_DEGREE,
+            "total_degree": fit.TOTAL_DEGREE,
+            "residuals": residuals,
+            "stands_to_beta_rad": min(
+                f["stands_to_beta_rad"] for parts in fitted.values() for part, f in parts.items() if part == "static"
+            ),
+        },
+        "theory": theory,
+        "simulations": sims,
+    }
+    return results, histories

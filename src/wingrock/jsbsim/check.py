@@ -4,14 +4,14 @@ unsupported file stops before any job with one line naming the file, the line an
 from __future__ import annotations
 
 from wingrock.errors import InputError
-from wingrock.jsbsim import fdm, xml_model
+from wingrock.jsbsim import catalog, xml_model
 
 __all__ = ["check_jsbsim_config"]
 
 
 def check_jsbsim_config(cfg: dict) -> str:
     """Check the ``jsbsim`` configuration; returns the results folder name (the aircraft file's stem)."""
-    path = fdm.locate(str(cfg["aircraft"]))
+    path = catalog.locate(str(cfg["aircraft"]))
     xml_model.read_aero(path)
     a = cfg["alpha0_deg"]
     if not a["start"] < a["stop"]:

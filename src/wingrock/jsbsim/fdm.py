@@ -4,7 +4,8 @@ open-loop variant (:mod:`wingrock.jsbsim.openloop`).
 The trims are JSBSim's own (``FGTrim``, longitudinal mode: angle of attack, throttle and pitch trim) for
 1-g level flight at one altitude, gear up: the speed V that gives the trimmed angle of attack alpha0 is found by a
 root finder over V, so that V falls as alpha0 grows. A trim that fails is reported with JSBSim's own
-words. The linearisation is ``FGLinearization`` (finite differences of JSBSim's equations at the trim);
+words. Fuel is frozen, so that every trim and run has the mass of the loaded aircraft and a trim does not
+depend on what the executive flew before. The linearisation is ``FGLinearization`` (finite differences of JSBSim's equations at the trim);
 the simulations start from the trim with a small sideslip and fly with the controls fixed.
 """
 
@@ -12,7 +13,6 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
-import importlib.util
 import math
 import os
 import tempfile
@@ -24,12 +24,10 @@ import numpy as np
 from scipy.optimize import brentq
 
 from wingrock.errors import InputError
+from wingrock.jsbsim import catalog
 from wingrock.jsbsim.openloop import HOLD_PREFIX
 
 __all__ = [
-    "package_root",
-    "locate",
-    "aircraft_names",
     "TRIM_PROPERTIES",
     "LATERAL_STATES",
     "TrimFailed",
@@ -40,6 +38,9 @@ __all__ = [
     "Scan",
     "trim_speed_scan",
     "captured",
+    "mode_name",
+    "NEUTRAL_STATES",
+    "LONGITUDINAL_STATES",
     "closed_loop_holds",
     "HOLD_ITERATIONS",
     "TRIM_ALPHA_WINDOWS_DEG",
@@ -95,38 +96,6 @@ ZEROED_COMMANDS = ("fcs/elevator-cmd-norm", "fcs/aileron-cmd-norm", "fcs/rudder-
 LATERAL_STATES = ("Beta", "P", "R", "Phi")
 
 
-def package_root() -> Path:
-    """The folder of the installed ``jsbsim`` package (its aircraft, engine and systems folders), found
-    without importing it (the start-up checks of the workflow use it)."""
-    spec = importlib.util.find_spec("jsbsim")
-    if spec is None or spec.origin is None:
-        raise InputError("jsbsim", "the jsbsim package is not installed (it is pinned in environment.txt)")
-    return Path(spec.origin).resolve().parent
-
-
-def locate(spec: str) -> Path:
-    """The aircraft file of ``spec``: a name of the package's aircraft folder (``f16``) or a path."""
-    path = Path(spec)
-    if path.suffix == ".xml" or os.sep in spec:
-        if not path.is_file():
-            raise InputError(spec, "no such JSBSim aircraft file")
-        return path
-    candidate = package_root() / "aircraft" / spec / f"{spec}.xml"
-    if not candidate.is_file():
-        raise InputError(
-            f"jsbsim:{spec}",
-            "no such aircraft in the jsbsim package's aircraft folder",
-            ", ".join(aircraft_names()[:8]) + ", ...",
-        )
-    return candidate
-
-
-def aircraft_names() -> list[str]:
-    """Every aircraft of the package's aircraft folder that has ``<name>/<name>.xml``."""
-    root = package_root() / "aircraft"
-    return sorted(d.name for d in root.iterdir() if (d / f"{d.name}.xml").is_file())
-
-
 class TrimFailed(RuntimeError):
     """FGTrim found no trim; the message is JSBSim's reason."""
 
@@ -178,6 +147,45 @@ class Trim:
         i = [self.states.index(s) for s in LATERAL_STATES]
         return self.A[np.ix_(i, i)]
 
+    def modes(self) -> list[dict]:
+        """Every eigenvalue of JSBSim's linearisation (upper half plane and real axis) with the name of its
+        mode, from where its eigenvector lies (:func:`mode_name`)."""
+        lam, vec = np.linalg.eig(self.A)
+        out = []
+        for k in np.argsort(-lam.real):
+            if lam[k].imag < -1e-9:
+                continue
+            out.append(
+                {
+                    "eigenvalue": [float(lam[k].real), float(lam[k].imag)],
+                    "mode": mode_name(lam[k], vec[:, k], self.states, self.values["V_fps"]),
+                }
+            )
+        return out
+
+
+#: States of JSBSim's linearisation that carry no dynamics of their own (position, heading).
+NEUTRAL_STATES = ("Psi", "Latitude", "Longitude", "Alt")
+#: Longitudinal states (the speed made non-dimensional by V); the others that are not neutral are lateral.
+LONGITUDINAL_STATES = ("Vt", "Alpha", "Theta", "Q")
+
+
+def mode_name(lam: complex, vector, states, V_fps: float) -> str:
+    """The name of a mode of JSBSim's linearisation: longitudinal or lateral by the larger share of its
+    eigenvector (the speed divided by V, position and heading left out), oscillation or divergence by its
+    eigenvalue, and among the lateral oscillations the one of largest frequency is the Dutch roll's kind."""
+    weights = {s: abs(v) / (V_fps if s == "Vt" else 1.0) for s, v in zip(states, vector) if s not in NEUTRAL_STATES}
+    longitudinal = sum(w**2 for s, w in weights.items() if s in LONGITUDINAL_STATES)
+    lateral = sum(w**2 for s, w in weights.items() if s not in LONGITUDINAL_STATES)
+    if not longitudinal + lateral:
+        return "neutral (position or heading)"
+    axis = "longitudinal" if longitudinal > lateral else "lateral"
+    if abs(lam.imag) > 1e-9:
+        return "Dutch roll" if axis == "lateral" else "longitudinal oscillation"
+    if abs(lam.real) < 1e-9:
+        return f"{axis} neutral mode"
+    return f"{axis} {'divergence' if lam.real > 0 else 'subsidence'}"
+
 
 class Session:
     """One JSBSim executive on an aircraft (``name`` in the aircraft folder ``aircraft_dir``)."""
@@ -186,13 +194,15 @@ class Session:
         import jsbsim
 
         with captured() as self.log:
-            self.fdm = jsbsim.FGFDMExec(str(package_root()))
+            self.fdm = jsbsim.FGFDMExec(str(catalog.package_root()))
             self.fdm.set_debug_level(0)
             self.fdm.set_aircraft_path(str(Path(aircraft_dir).resolve()))  # JSBSim resolves paths from its root
             if not self.fdm.load_model(name):
                 raise InputError(f"{aircraft_dir}/{name}", "JSBSim could not load the aircraft")
             self.fdm.set_dt(dt)
-        self.name, self.dt = name, dt
+            # the trims and the runs keep the mass of the trim: no fuel burns
+            self.fdm["propulsion/fuel_freeze"] = 1
+        self.name, self.dt, self.aircraft_dir = name, dt, aircraft_dir
 
     def __getitem__(self, prop):
         return self.fdm[prop]
@@ -274,9 +284,12 @@ class Session:
 
 
 def closed_loop_holds(reference: Session, held: list[str], V_fps: float, h_ft: float, alpha_deg: float) -> dict:
-    """The values the original flight control system gives the held outputs at a state (after its IC)."""
-    reference.set_condition(V_fps, h_ft, alpha_deg)
-    return {HOLD_PREFIX + p.split("/")[-1]: float(reference[p]) for p in held}
+    """The values the original flight control system gives the held outputs at a state, just after its IC,
+    in a fresh executive of the original aircraft (the FCS's filters and rate limits keep a state from one
+    IC to the next, so that a reused one would make the trims depend on what was trimmed before)."""
+    fresh = Session(reference.aircraft_dir, reference.name, reference.dt)
+    fresh.set_condition(V_fps, h_ft, alpha_deg)
+    return {HOLD_PREFIX + p.split("/")[-1]: float(fresh[p]) for p in held}
 
 
 class Scan(NamedTuple):

@@ -40,19 +40,28 @@ def fig_jsbsim_linear(linear: dict, onsets: dict, stem: str):
         plt.close(fig)
 
 
-def fig_jsbsim_histories(histories: dict, stem: str):
-    """beta and phi of JSBSim's open-loop simulations, one row per angle."""
+def fig_jsbsim_histories(histories: dict, models: dict, stem: str):
+    """beta and phi of JSBSim's open-loop simulations, one row per angle, with the project's paper's frame
+    (table model and polynomial fit) overlaid."""
     with style():
         n = len(histories)
-        fig, axes = plt.subplots(n, 1, sharex=True, figsize=(6.0, 1.8 * n + 0.6), squeeze=False)
-        for ax, (angle, h) in zip(axes[:, 0], sorted(histories.items(), key=lambda kv: float(kv[0]))):
-            ax.plot(h["t"], np.degrees(h["beta"]), color="C0", lw=0.8, label=r"$\beta$")
-            ax.plot(h["t"], np.degrees(h["phi"]), color="C3", lw=0.8, label=r"$\phi$")
-            ax.set_ylabel(f"{angle} deg\n(deg)")
-            if not len(h["t"]):
-                ax.text(0.5, 0.5, "no trim at this angle (see the report)", transform=ax.transAxes, ha="center")
-        axes[0, 0].legend(loc="upper left", ncol=2)
-        axes[0, 0].set_title(r"JSBSim, open loop, from the trim at $\alpha_0$ with a small sideslip")
-        axes[-1, 0].set_xlabel("t (s)")
+        fig, axes = plt.subplots(n, 2, sharex=True, figsize=(8.0, 1.9 * n + 0.8), squeeze=False)
+        for row, (angle, h) in zip(axes, sorted(histories.items(), key=lambda kv: float(kv[0]))):
+            m = models.get(angle, {})
+            for ax, var in zip(row, ("beta", "phi")):
+                ax.plot(h["t"], np.degrees(h[var]), color="k", lw=0.8, label="JSBSim")
+                if len(m.get("t", ())):
+                    ax.plot(m["t"], np.degrees(m[f"{var}_table"]), color="C0", lw=0.8, label="paper's frame, tables")
+                    ax.plot(m["t"], np.degrees(m[f"{var}_fit"]), "--", color="C1", lw=0.8, label="paper's frame, fit")
+                if not len(h["t"]):
+                    ax.text(0.5, 0.5, "no trim at this angle (see the report)", transform=ax.transAxes, ha="center")
+            row[0].set_ylabel(f"{angle} deg\n" + r"$\beta$ (deg)")
+            row[1].set_ylabel(r"$\phi$ (deg)")
+        axes[0, 0].set_title(r"$\beta$ from the trim with a small sideslip")
+        axes[0, 1].set_title(r"$\phi$")
+        for ax in axes[-1]:
+            ax.set_xlabel("t (s)")
+        handles, labels = axes[0, 0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="outside lower center", ncol=3)
         save_figure(fig, stem)
         plt.close(fig)

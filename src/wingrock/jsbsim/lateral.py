@@ -10,22 +10,26 @@ inertia JSBSim computes at run time. In (beta, p, r, phi), with J the lateral in
 where g is the specific force that holds the trimmed aircraft up (the trim's total non-gravitational force
 over its mass: gravity less the centrifugal acceleration of JSBSim's rotating Earth).
     J (p', r') = (L, N)
-    phi' = p + r tan(theta0)
+    phi' = p + r tan(theta0)   (Eq. 7's frame: phi' = p)
 
 The **paper's frame** (Eq. 7) has no side force (Y = 0), one flight condition (the speed, density and
-Mach number of a reference trim, theta0 = alpha0 as in level flight) and the moments about the
-aerodynamic reference point. The **extended frame** adds, each switched on by its name in :data:`TERMS`:
+Mach number of a reference trim, theta0 = alpha0 as in level flight), the moments about the
+aerodynamic reference point and phi' = p. The **extended frame** adds, each switched on by its name in
+:data:`TERMS`:
 
 * ``side_force``: the aerodynamic side force of the tables (CY in beta, p, r and beta-dot);
 * ``axial_force``: the body-axis y component of the wind-axis drag at sideslip, -D0 beta, which in level
   flight equals the lateral component of the trim's thrust in wind axes (-T cos(alpha0) beta);
 * ``flight_condition``: each trim's own V, density, Mach number and theta0 (its flight-path angle);
-* ``moment_transfer``: the moments about the centre of gravity, r x F from the aerodynamic reference point.
+* ``moment_transfer``: the moments about the centre of gravity, r x F from the aerodynamic reference point;
+* ``euler_kinematics``: the bank angle of the Euler angles, phi' = p + r tan(theta0), on which gravity's
+  lateral component depends; Eq. 7's frame rotates about the trim's body axes, phi' = p (the project's
+  :func:`wingrock.model.eom.full_model` to first order).
 
-With all four the frame is JSBSim's own six-degree-of-freedom motion linearised about the trim
+With all five the frame is JSBSim's own six-degree-of-freedom motion linearised about the trim
 (symmetric trims decouple the lateral from the longitudinal motion), so its Dutch-roll eigenvalue is
 JSBSim's. The onset budget splits the shift of the onset between the frames into Shapley shares of the
-four terms, which add up to the total.
+five terms, which add up to the total.
 """
 
 from __future__ import annotations
@@ -39,7 +43,7 @@ from wingrock.jsbsim.xml_model import AeroModel
 
 __all__ = ["TERMS", "STEP", "frame_matrix", "dutch_roll", "crossings", "shapley", "lateral_derivatives"]
 
-TERMS = ("side_force", "axial_force", "flight_condition", "moment_transfer")
+TERMS = ("side_force", "axial_force", "flight_condition", "moment_transfer", "euler_kinematics")
 #: Central-difference step of the slopes (rad, rad/s): inside one cell of any table, where the interpolated
 #: tables are linear, so the difference is exact up to rounding.
 STEP = 1e-6
@@ -126,7 +130,7 @@ def frame_matrix(aero: AeroModel, trim: dict, reference: dict, terms=TERMS) -> n
     A[1, :3], A[2, :3] = rot[0, :3], rot[1, :3]
     E[1, 0] -= rot[0, 3]
     E[2, 0] -= rot[1, 3]
-    A[3] = [0.0, 1.0, math.tan(theta0), 0.0]
+    A[3] = [0.0, 1.0, math.tan(theta0) if "euler_kinematics" in terms else 0.0, 0.0]
     return np.linalg.solve(E, A)
 
 

@@ -14,7 +14,7 @@ def _fmt(x, digits=4):
     return "-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f"{x:.{digits}f}"
 
 
-def summary(model: dict, trims: dict, onsets: dict, sims: list[dict]) -> dict:
+def summary(model: dict, trims: dict, onsets: dict, sims: list[dict], models: list[dict]) -> dict:
     """summary.json of a JSBSim aircraft."""
     first = {k: (v[0]["refined_deg"] if v else None) for k, v in onsets["onsets"].items()}
     return {
@@ -35,6 +35,7 @@ def summary(model: dict, trims: dict, onsets: dict, sims: list[dict]) -> dict:
         "max_eigenvalue_gap_1_s": onsets["max_eigenvalue_gap"],
         "statement": onsets["statement"],
         "simulations": {f"{s['alpha0_deg']:.1f}": s for s in sims},
+        "paper_frame_models": {f"{m['alpha0_deg']:.1f}": m for m in models},
     }
 
 
@@ -126,9 +127,84 @@ def report(summary: dict) -> str:
     )
     lines += [
         "",
-        "Amplitudes are half the peak-to-peak excursion over the last measured window; the project's own "
-        "simulations of the table model and the smooth fit, and the theory at the default order, are not "
-        "yet beside them (see docs/jsbsim.md).",
+        "Amplitudes are half the peak-to-peak excursion over the last measured window. The F-16's large cycles "
+        "are irregular from cycle to cycle, and a long run depends on the trim to its last digits: the "
+        "measurements are those of this run.",
         "",
     ]
+    lines += _models_section(s)
     return "\n".join(lines)
+
+
+def _cell(r: dict) -> str:
+    if r.get("beta_amplitude_rad") is None or "sustained" in r["statement"]:
+        return r["statement"]
+    return f"{r['statement']}; beta {r['beta_amplitude_rad']:.3f}, phi {r['phi_amplitude_rad']:.3f} rad"
+
+
+def _models_section(s: dict) -> list[str]:
+    """JSBSim beside the project's paper's frame at each simulated angle, and the gaps with their causes."""
+    lines = ["## JSBSim beside the project's models (the paper's frame)", ""]
+    rows = []
+    for key, m in s["paper_frame_models"].items():
+        jsb = s["simulations"].get(key, {})
+        if not m.get("trimmed", False):
+            rows.append([key, jsb.get("statement", "-"), m["statement"], "-", "-"])
+            continue
+        rows.append(
+            [
+                key,
+                jsb["statement"],
+                _cell(m["simulations"]["table"]),
+                _cell(m["simulations"]["fit"]),
+                m["theory"]["statement"],
+            ]
+        )
+    lines += markdown_table(
+        [
+            "alpha0 (deg)",
+            "JSBSim (open loop, every degree of freedom)",
+            "paper's frame, table model",
+            "paper's frame, polynomial fit",
+            "theory at the default order (fit)",
+        ],
+        rows,
+    )
+    lines += ["", "Where each gap comes from:", ""]
+    b = s["budget"]
+    if b["defined"]:
+        lines.append(
+            f"- **frame**: the paper's frame loses Dutch-roll stability at {_fmt(b['paper_deg'], 3)} deg, "
+            f"JSBSim (and the extended frame) at {_fmt(b['extended_deg'], 3)} deg (the budget above); above "
+            "the paper's onset that frame has neither the side force's damping nor the speed, altitude and "
+            "mean angle of attack that JSBSim's aircraft trades during the motion."
+        )
+    for key, m in s["paper_frame_models"].items():
+        if not m.get("trimmed", False):
+            continue
+        table, fit = m["dutch_roll"]["table"], m["dutch_roll"]["fit"]
+        worst = {
+            name: max(p["max"] for part, p in parts.items() if part == "static")
+            for name, parts in m["fit"]["residuals"].items()
+        }
+        box = m["fit"]["box"]
+        lines.append(
+            f"- **fit** at {key} deg: the fit keeps the tables' slopes at the trim (Dutch roll "
+            f"{table[0]:.5f}{table[1]:+.5f}j 1/s from the tables, {fit[0]:.5f}{fit[1]:+.5f}j 1/s from the fit); its "
+            f"largest residual over the box (|alpha - alpha0| <= {box['alpha_rad']:g} rad, |beta| <= "
+            f"{box['beta_rad']:g} rad) is {worst['C_l']:.4f} in C_l, {worst['C_m']:.4f} in C_m and {worst['C_n']:.4f} "
+            f"in C_n, and "
+            + (
+                f"it stands for the tables (residual below 5 % of their range) up to |beta| = "
+                f"{m['fit']['stands_to_beta_rad']:.2f} rad."
+                if m["fit"]["stands_to_beta_rad"] > 0
+                else "nowhere in the box does it stay within 5 % of the tables' range: no polynomial of these "
+                "degrees follows the tables' kinks."
+            )
+        )
+        lines.append(
+            f"- **order** at {key} deg: the theory at order {m['theory']['order']} of the fit "
+            f"(mu = {_fmt(m['theory']['mu'])}, p1 = {_fmt(m['theory']['p1'])}) beside the fit's simulation."
+        )
+    lines.append("")
+    return lines

@@ -12,7 +12,7 @@ import sys
 import tempfile
 
 from wingrock.errors import InputError
-from wingrock.jsbsim import fdm, openloop, xml_model
+from wingrock.jsbsim import catalog, openloop, xml_model
 
 __all__ = ["HIGH_ALPHA_DEG", "survey_row", "survey", "markdown"]
 
@@ -59,7 +59,7 @@ def _axis_facts(aero: xml_model.AeroModel, axes) -> dict:
 
 def survey_row(name: str) -> dict:
     """One aircraft of the package: the import's facts, or its one-line error."""
-    path = fdm.package_root() / "aircraft" / name / f"{name}.xml"
+    path = catalog.package_root() / "aircraft" / name / f"{name}.xml"
     row = {"aircraft": name}
     try:
         aero = xml_model.read_aero(path)
@@ -107,7 +107,7 @@ def survey_row(name: str) -> dict:
 
 def survey() -> list[dict]:
     """:func:`survey_row` of every aircraft of the package."""
-    return [survey_row(n) for n in fdm.aircraft_names()]
+    return [survey_row(n) for n in catalog.aircraft_names()]
 
 
 def markdown(rows: list[dict]) -> str:
