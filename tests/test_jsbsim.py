@@ -232,6 +232,28 @@ def frame_matrix_of_fit(study, trim, reference, fitted):
     return A
 
 
+def test_the_extended_frames_nonlinear_motion_linearises_to_jsbsims(f16):
+    """The extended frame's nonlinear equations (wind-axis angles, gravity, thrust held, the tables' force and
+    moment about the c.g.) at rest at the trim, and their lateral Jacobian is the linear extended frame's and
+    JSBSim's (an independent derivation of the same motion)."""
+    from wingrock.jsbsim import motion
+
+    imported, study = f16
+    for alpha0 in (30.0, 38.0):
+        trim = study.trim(alpha0)
+        frame = motion.ExtendedFrame(study.aero, trim)
+        rest = frame.rhs(0.0, frame.y0)
+        assert np.max(np.abs(rest)) < 1e-3  # FGTrim's tolerances (qdot 1e-4 rad/s^2, wdot 1e-3 ft/s^2)
+        idx = [0, 4, 6, 2]  # beta, p, r, phi of y = (beta, alpha, phi, theta, p, q, r)
+        A = np.zeros((4, 4))
+        for j, k in enumerate(idx):
+            dy = np.zeros(7)
+            dy[k] = 1e-7
+            A[:, j] = (frame.rhs(0.0, frame.y0 + dy)[idx] - frame.rhs(0.0, frame.y0 - dy)[idx]) / 2e-7
+        assert np.allclose(A, lateral.frame_matrix(study.aero, trim, trim), atol=1e-5)
+        assert abs(lateral.dutch_roll(A) - study.dutch_roll(alpha0, "jsbsim", trim)) < 1e-4
+
+
 def test_the_paper_frame_of_the_tables_at_rest_stays_at_rest(f16):
     """The trim is an equilibrium of the project's table model (the trim's pitching moment taken off)."""
     from wingrock.jsbsim import motion
@@ -374,12 +396,12 @@ def test_the_jsbsim_target_writes_its_outputs_with_their_keys_and_columns(jsbsim
     }
     models = summary["paper_frame_models"]["38.0"]
     assert set(models) >= {"dutch_roll", "fit", "theory", "simulations", "reference_deg"}
-    assert set(models["simulations"]) == {"table", "fit"} and "statement" in models["theory"]
+    assert set(models["simulations"]) == {"table", "fit", "extended"} and "statement" in models["theory"]
     assert (res / "jsbsim" / "fit" / "38.0.txt").read_text().rstrip().endswith("[end]")
     history = read_table(res / "jsbsim" / "models" / "38.0.csv")
-    assert set(history) == {"t", *(f"{c}_{m}" for m in ("table", "fit") for c in ("beta", "phi", "theta"))}
+    assert set(history) == {"t", *(f"{c}_{m}" for m in ("table", "fit", "extended") for c in ("beta", "phi", "theta"))}
     report = (res / "report" / "jsbsim.md").read_text()
-    assert "## JSBSim beside the project's models (the paper's frame)" in report
+    assert "## JSBSim beside the project's models" in report
     assert models["theory"]["statement"] in report
     assert f"{summary['max_eigenvalue_gap_1_s']:.2e} 1/s" in report
     assert f"{budget['shift_deg']:.3f} deg" in report

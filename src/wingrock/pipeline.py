@@ -112,7 +112,7 @@ def run_step(main, snakemake) -> None:
     logging.basicConfig(
         level=logging.DEBUG, format="%(asctime)s %(name)s %(levelname)s %(message)s", handlers=handlers, force=True
     )
-    for noisy in ("matplotlib", "numba", "PIL"):
+    for noisy in ("matplotlib", "numba", "PIL", "fontTools"):
         logging.getLogger(noisy).setLevel(logging.WARNING)
     try:
         main(snakemake)

@@ -178,7 +178,8 @@ def measure_frame(h: dict, window_s: float) -> dict:
     JSBSim's, with a one-sentence statement; a run that left the frame's range says when."""
     if h["left_at_s"] is not None or h["t"][-1] < 2 * window_s:
         when = h["left_at_s"] if h["left_at_s"] is not None else h["t"][-1]
-        return {"left_at_s": when, "statement": f"leaves |phi|, |theta| < 90 deg at t = {when:.1f} s"}
+        why = h.get("left_because") or "|phi| or |theta| reaches 90 deg"
+        return {"left_at_s": when, "statement": f"leaves the frame's range at t = {when:.1f} s ({why})"}
     t = h["t"]
     trend = signals.amplitude_trend(t, h["beta"], window_s)
     try:
@@ -226,9 +227,9 @@ def _refusal(nf_model, alpha0_deg: float) -> str:
 
 
 def frame_models(study: Study, alpha0_deg: float, reference_deg: float, sim: dict, data_file) -> tuple[dict, dict]:
-    """The paper's frame at one angle: the local fit (written to ``data_file``) with its residuals, the theory
-    at the default order of the fitted data file, and the project's simulations of the table model and of the
-    fit. Returns (results, histories)."""
+    """The project's frames at one angle: the local fit (written to ``data_file``) with its residuals, the
+    theory at the default order of the fitted data file, the project's simulations of the paper's frame with
+    the tables and with the fit, and of the extended frame with the tables. Returns (results, histories)."""
     from wingrock.inputs import aircraft
     from wingrock.jsbsim import fit, motion
     from wingrock.model import parametric
@@ -251,7 +252,7 @@ def frame_models(study: Study, alpha0_deg: float, reference_deg: float, sim: dic
         "p1": None if nf is None else float(nf.p1),
         **steady,
         "statement": (
-            "the reduction refuses at this angle"
+            f"the reduction refuses: {_refusal(nf_model, alpha0_deg)}"
             if nf is None
             else f"limit cycle: beta {steady['beta_amp']:.3f} rad, phi {steady['phi_amp']:.3f} rad at "
             f"{steady['lateral_freq']:.3f} rad/s"
@@ -267,6 +268,9 @@ def frame_models(study: Study, alpha0_deg: float, reference_deg: float, sim: dic
         h = motion.simulate(frame, math.radians(sim["beta0_deg"]), sim["t_end_s"])
         histories[name] = h
         sims[name] = measure_frame(h, sim["window_s"])
+    h = motion.simulate_extended(motion.ExtendedFrame(study.aero, trim), math.radians(sim["beta0_deg"]), sim["t_end_s"])
+    histories["extended"] = h
+    sims["extended"] = measure_frame(h, sim["window_s"])
     residuals = {
         m: {part: {k: v for k, v in f.items() if k != "terms"} for part, f in parts.items()}
         for m, parts in fitted.items()

@@ -41,8 +41,8 @@ def fig_jsbsim_linear(linear: dict, onsets: dict, stem: str):
 
 
 def fig_jsbsim_histories(histories: dict, models: dict, stem: str):
-    """beta and phi of JSBSim's open-loop simulations, one row per angle, with the project's paper's frame
-    (table model and polynomial fit) overlaid."""
+    """beta and phi of JSBSim's open-loop simulations, one row per angle, with the project's extended frame
+    (tables) and paper's frame (tables and polynomial fit) overlaid."""
     with style():
         n = len(histories)
         fig, axes = plt.subplots(n, 2, sharex=True, figsize=(8.0, 1.9 * n + 0.8), squeeze=False)
@@ -51,6 +51,13 @@ def fig_jsbsim_histories(histories: dict, models: dict, stem: str):
             for ax, var in zip(row, ("beta", "phi")):
                 ax.plot(h["t"], np.degrees(h[var]), color="k", lw=0.8, label="JSBSim")
                 if len(m.get("t", ())):
+                    ax.plot(
+                        m["t"],
+                        np.degrees(m[f"{var}_extended"]),
+                        color="C2",
+                        lw=0.8,
+                        label="extended frame, tables (constant V)",
+                    )
                     ax.plot(m["t"], np.degrees(m[f"{var}_table"]), color="C0", lw=0.8, label="paper's frame, tables")
                     ax.plot(m["t"], np.degrees(m[f"{var}_fit"]), "--", color="C1", lw=0.8, label="paper's frame, fit")
                 if not len(h["t"]):
@@ -62,6 +69,6 @@ def fig_jsbsim_histories(histories: dict, models: dict, stem: str):
         for ax in axes[-1]:
             ax.set_xlabel("t (s)")
         handles, labels = axes[0, 0].get_legend_handles_labels()
-        fig.legend(handles, labels, loc="outside lower center", ncol=3)
+        fig.legend(handles, labels, loc="outside lower center", ncol=2)
         save_figure(fig, stem)
         plt.close(fig)

@@ -23,10 +23,23 @@ from scipy.integrate import solve_ivp
 
 from wingrock.jsbsim.xml_model import AeroModel
 
-__all__ = ["RTOL", "ATOL", "DT_S", "PaperFrame", "simulate"]
+__all__ = [
+    "RTOL",
+    "ATOL",
+    "DT_S",
+    "PaperFrame",
+    "simulate",
+    "ExtendedFrame",
+    "simulate_extended",
+    "EXTENDED_RTOL",
+    "EXTENDED_ATOL",
+]
 
 #: Tolerances of the integration (DOP853) and the spacing of the stored samples (s).
 RTOL, ATOL, DT_S = 1e-9, 1e-11, 0.02
+#: Tolerances of the extended frame's integration: its tables are evaluated in Python at every step, and
+#: JSBSim, which it stands beside, integrates at a fixed 120 Hz.
+EXTENDED_RTOL, EXTENDED_ATOL = 1e-7, 1e-9
 _MOMENTS = (("ROLL", "L", "b"), ("PITCH", "M", "cbar"), ("YAW", "N", "b"))
 
 
@@ -124,4 +137,116 @@ def simulate(frame: PaperFrame, beta0_rad: float, t_end: float) -> dict:
     names = ("beta", "phi", "theta", "p", "q", "r")
     out = {"t": sol.t, **{n: sol.y[i] for i, n in enumerate(names)}}
     out["left_at_s"] = float(sol.t_events[0][0]) if sol.t_events[0].size else None
+    out["left_because"] = "|phi| or |theta| reaches 90 deg" if out["left_at_s"] is not None else None
+    return out
+
+
+class ExtendedFrame:
+    """The extended frame's nonlinear motion at one trim, at the trim's constant speed V: the states
+    y = (beta, alpha, phi, theta, p, q, r) (alpha the angle of attack, theta the Euler pitch angle from the
+    horizon), the wind-axis equations of the angles with gravity, the aerodynamic force and moment of the
+    tables (about the c.g.), and the other forces and moments (thrust) held at their trim values. Its
+    linearisation about the trim is :func:`wingrock.jsbsim.lateral.frame_matrix` with every term, JSBSim's
+    own; what it leaves out of JSBSim's motion is the speed and the altitude, which JSBSim lets change."""
+
+    def __init__(self, aero: AeroModel, trim: dict):
+        self.aero, self.trim = aero, trim
+        self.V = trim["V_fps"]
+        self.qbar = 0.5 * trim["rho_slug_ft3"] * self.V**2
+        self.m, self.g = trim["mass_slug"], trim["g_eff_fps2"]
+        self.held = dict(trim["held"])
+        J13 = trim["Ixz"]
+        self.J = np.array([[trim["Ixx"], 0.0, J13], [0.0, trim["Iyy"], 0.0], [J13, 0.0, trim["Izz"]]])
+        self.Jinv = np.linalg.inv(self.J)
+        self.cg = np.array([trim["cg_x_in"], trim["cg_y_in"], trim["cg_z_in"]]) / 12.0
+        total_f = np.array([trim[f"fb{c}_total_lbf"] for c in "xyz"])
+        aero_f = np.array([trim[f"fb{c}_lbf"] for c in "xyz"])
+        total_m = np.array([trim[f"{c}_total_lbfft"] for c in "lmn"])
+        aero_m = np.array([trim[f"{c}_aero_lbfft"] for c in "lmn"])
+        self.f_other, self.m_other = total_f - aero_f, total_m - aero_m
+        self.y0 = np.array([0.0, trim["alpha_rad"], 0.0, trim["theta_rad"], 0.0, 0.0, 0.0])
+        self.reads_rates_of_angles = bool({"aero/betadot-rad_sec", "aero/alphadot-rad_sec"} & aero.reads())
+
+    def __call__(self, t, y, betadot=0.0, alphadot=0.0):
+        beta, alpha, phi, theta, p, q, r = y
+        state = {
+            "alpha": alpha,
+            "beta": beta,
+            "p": p,
+            "q": q,
+            "r": r,
+            "V": self.V,
+            "qbar": self.qbar,
+            "alphadot": alphadot,
+            "betadot": betadot,
+        }
+        f_aero, m_aero = self.aero.body_loads(state, self.held, self.cg)
+        F = np.asarray(f_aero, float) + self.f_other
+        M = np.asarray(m_aero, float) + self.m_other
+        ca, sa, cb, sb = math.cos(alpha), math.sin(alpha), math.cos(beta), math.sin(beta)
+        g = self.g
+        # gravity in body axes
+        gb = g * np.array([-math.sin(theta), math.cos(theta) * math.sin(phi), math.cos(theta) * math.cos(phi)])
+        fs = F / self.m + gb  # specific force with gravity, body axes
+        # wind-axis components: side (y_w) and normal (the lift direction's negative, z of the stability axes)
+        side = -fs[0] * ca * sb + fs[1] * cb - fs[2] * sa * sb
+        normal = -fs[0] * sa + fs[2] * ca
+        bdot = side / self.V + p * sa - r * ca
+        adot = normal / (self.V * cb) + q - math.tan(beta) * (p * ca + r * sa)
+        w = np.array([p, q, r])
+        wdot = self.Jinv @ (M - np.cross(w, self.J @ w))
+        return np.array(
+            [
+                bdot,
+                adot,
+                p + (q * math.sin(phi) + r * math.cos(phi)) * math.tan(theta),
+                q * math.cos(phi) - r * math.sin(phi),
+                *wdot,
+            ]
+        )
+
+    def rhs(self, t, y):
+        """The right-hand side with beta-dot and alpha-dot in the aerodynamics solved for: two fixed-point
+        passes (the tables' rate terms in them are small against 1)."""
+        out = self(t, y)
+        for _ in range(2 if self.reads_rates_of_angles else 0):
+            out = self(t, y, betadot=out[0], alphadot=out[1])
+        return out
+
+
+def simulate_extended(frame: ExtendedFrame, beta0_rad: float, t_end: float) -> dict:
+    """The extended frame from its trim with the sideslip ``beta0_rad`` for ``t_end`` seconds (DOP853); stops
+    where |phi| or the pitch angle passes 90 deg, or alpha leaves 0-90 deg."""
+
+    def leaves(t, y):
+        return min(math.pi / 2 - abs(y[2]), math.pi / 2 - abs(y[3]), y[1], math.pi / 2 - y[1])
+
+    leaves.terminal = True
+    y0 = frame.y0.copy()
+    y0[0] = beta0_rad
+    t_eval = np.arange(0.0, t_end + DT_S / 2, DT_S)
+    sol = solve_ivp(
+        frame.rhs,
+        (0.0, t_end),
+        y0,
+        method="DOP853",
+        t_eval=t_eval,
+        rtol=EXTENDED_RTOL,
+        atol=EXTENDED_ATOL,
+        events=leaves,
+    )
+    names = ("beta", "alpha", "phi", "theta", "p", "q", "r")
+    out = {"t": sol.t, **{n: sol.y[i] for i, n in enumerate(names)}}
+    out["left_at_s"] = float(sol.t_events[0][0]) if sol.t_events[0].size else None
+    out["left_because"] = None
+    if out["left_at_s"] is not None:
+        end = sol.y_events[0][0]
+        out["left_because"] = (
+            f"alpha reaches {math.degrees(end[1]):.0f} deg"
+            if min(end[1], math.pi / 2 - end[1]) < 1e-6
+            else "|phi| reaches 90 deg"
+            if abs(abs(end[2]) - math.pi / 2) < 1e-6
+            else f"the pitch angle reaches {math.degrees(end[3]):.0f} deg"
+        )
+    out["theta"] = out["theta"] - frame.trim["theta_rad"]  # the pitch deviation from the trim, as the paper's
     return out

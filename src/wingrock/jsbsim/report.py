@@ -143,20 +143,22 @@ def _cell(r: dict) -> str:
 
 
 def _models_section(s: dict) -> list[str]:
-    """JSBSim beside the project's paper's frame at each simulated angle, and the gaps with their causes."""
-    lines = ["## JSBSim beside the project's models (the paper's frame)", ""]
+    """JSBSim beside the project's frames at each simulated angle, and the gaps with their causes."""
+    lines = ["## JSBSim beside the project's models", ""]
     rows = []
     for key, m in s["paper_frame_models"].items():
         jsb = s["simulations"].get(key, {})
         if not m.get("trimmed", False):
-            rows.append([key, jsb.get("statement", "-"), m["statement"], "-", "-"])
+            rows.append([key, jsb.get("statement", "-"), "-", m["statement"], "-", "-"])
             continue
+        sims = m["simulations"]
         rows.append(
             [
                 key,
                 jsb["statement"],
-                _cell(m["simulations"]["table"]),
-                _cell(m["simulations"]["fit"]),
+                _cell(sims["extended"]),
+                _cell(sims["table"]),
+                _cell(sims["fit"]),
                 m["theory"]["statement"],
             ]
         )
@@ -164,9 +166,10 @@ def _models_section(s: dict) -> list[str]:
         [
             "alpha0 (deg)",
             "JSBSim (open loop, every degree of freedom)",
-            "paper's frame, table model",
+            "extended frame, tables (constant V)",
+            "paper's frame, tables",
             "paper's frame, polynomial fit",
-            "theory at the default order (fit)",
+            "theory at the default order (paper's frame, fit)",
         ],
         rows,
     )
@@ -177,7 +180,9 @@ def _models_section(s: dict) -> list[str]:
             f"- **frame**: the paper's frame loses Dutch-roll stability at {_fmt(b['paper_deg'], 3)} deg, "
             f"JSBSim (and the extended frame) at {_fmt(b['extended_deg'], 3)} deg (the budget above); above "
             "the paper's onset that frame has neither the side force's damping nor the speed, altitude and "
-            "mean angle of attack that JSBSim's aircraft trades during the motion."
+            "mean angle of attack that JSBSim's aircraft trades during the motion. The extended frame has "
+            "JSBSim's linear motion and its own angle of attack but keeps the trim's speed: the gap from its "
+            "simulation to JSBSim's is the speed and the altitude."
         )
     for key, m in s["paper_frame_models"].items():
         if not m.get("trimmed", False):
