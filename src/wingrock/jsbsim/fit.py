@@ -32,7 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
-from wingrock.jsbsim.xml_model import AeroModel
+from wingrock.jsbsim.lateral import paper_held
+from wingrock.jsbsim.xml_model import AeroModel, motion_state
 
 __all__ = [
     "VALIDITY_HALF_WIDTH_DEG",
@@ -114,21 +115,9 @@ def samples(aero: AeroModel, trims: list[dict], reference: dict):
     for m in out:
         out[m].update({r: [] for r in rates[m]})
     for t in trims:
-        held = dict(t["held"])
-        if "velocities/mach" in held:
-            held["velocities/mach"] = reference["held"].get("velocities/mach", held["velocities/mach"])
+        held = paper_held(t, reference)
         A, B = np.meshgrid(t["alpha_rad"] + da, db, indexing="ij")
-        base = {
-            "alpha": A,
-            "beta": B,
-            "p": 0.0,
-            "q": 0.0,
-            "r": 0.0,
-            "V": V,
-            "qbar": qbar,
-            "alphadot": 0.0,
-            "betadot": 0.0,
-        }
+        base = motion_state(A, V, qbar, beta=B)
         trim_state = {**base, "alpha": t["alpha_rad"], "beta": 0.0}
         sums = aero.axis_sums(base, held)
         m_trim = aero.axis_sums(trim_state, held).get("PITCH", aero.axis_sums(trim_state, held).get("M", 0.0))
@@ -181,21 +170,9 @@ def _slope(aero: AeroModel, trim: dict, reference: dict, moment: str, var: str) 
     table cell)."""
     V, rho = reference["V_fps"], reference["rho_slug_ft3"]
     qbar = 0.5 * rho * V**2
-    held = dict(trim["held"])
-    if "velocities/mach" in held:
-        held["velocities/mach"] = reference["held"].get("velocities/mach", held["velocities/mach"])
+    held = paper_held(trim, reference)
     ax, alt, length, _ = _MOMENTS[moment]
-    base = {
-        "alpha": trim["alpha_rad"],
-        "beta": 0.0,
-        "p": 0.0,
-        "q": 0.0,
-        "r": 0.0,
-        "V": V,
-        "qbar": qbar,
-        "alphadot": 0.0,
-        "betadot": 0.0,
-    }
+    base = motion_state(trim["alpha_rad"], V, qbar)
     plus, minus = dict(base), dict(base)
     plus[var] += _STEP
     minus[var] -= _STEP

@@ -39,9 +39,9 @@ import math
 
 import numpy as np
 
-from wingrock.jsbsim.xml_model import AeroModel
+from wingrock.jsbsim.xml_model import AeroModel, motion_state
 
-__all__ = ["TERMS", "STEP", "frame_matrix", "dutch_roll", "crossings", "shapley", "lateral_derivatives"]
+__all__ = ["TERMS", "STEP", "paper_held", "frame_matrix", "dutch_roll", "crossings", "shapley", "lateral_derivatives"]
 
 TERMS = ("side_force", "axial_force", "flight_condition", "moment_transfer", "euler_kinematics")
 #: Central-difference step of the slopes (rad, rad/s): inside one cell of any table, where the interpolated
@@ -50,25 +50,24 @@ STEP = 1e-6
 _VARIABLES = ("beta", "p", "r", "betadot")
 
 
-def _state(trim: dict, cond: dict, aero: AeroModel) -> dict:
+def _state(trim: dict, cond: dict) -> dict:
     V = cond["V_fps"]
-    return {
-        "alpha": trim["alpha_rad"],
-        "beta": 0.0,
-        "p": 0.0,
-        "q": 0.0,
-        "r": 0.0,
-        "V": V,
-        "qbar": 0.5 * cond["rho_slug_ft3"] * V**2,
-        "alphadot": 0.0,
-        "betadot": 0.0,
-    }
+    return motion_state(trim["alpha_rad"], V, 0.5 * cond["rho_slug_ft3"] * V**2)
+
+
+def paper_held(trim: dict, reference: dict) -> dict:
+    """The values the paper's frame holds at ``trim``: the trim's own (its controls), but the Mach number of
+    the reference trim, whose flight condition the frame flies."""
+    held = dict(trim["held"])
+    if "velocities/mach" in held:
+        held["velocities/mach"] = reference["held"].get("velocities/mach", held["velocities/mach"])
+    return held
 
 
 def lateral_derivatives(aero: AeroModel, trim: dict, cond: dict, held: dict) -> dict:
     """Slopes at the trim of the side force of the SIDE (or Y) axis, of the drag, and of the body-axis
     moments about the reference point and of the body-axis force, in beta, p, r, beta-dot."""
-    base = _state(trim, cond, aero)
+    base = _state(trim, cond)
     out = {}
     for var in _VARIABLES:
         plus, minus = dict(base), dict(base)
@@ -98,9 +97,7 @@ def frame_matrix(aero: AeroModel, trim: dict, reference: dict, terms=TERMS) -> n
         raise ValueError(f"unknown frame terms {sorted(unknown)} (known: {', '.join(TERMS)})")
     own = "flight_condition" in terms
     cond = trim if own else {**reference, "alpha_rad": trim["alpha_rad"]}
-    held = dict(trim["held"])
-    if not own and "velocities/mach" in held:
-        held["velocities/mach"] = reference["held"].get("velocities/mach", held["velocities/mach"])
+    held = dict(trim["held"]) if own else paper_held(trim, reference)
     d = lateral_derivatives(aero, trim, cond, held)
     V, m, g = cond["V_fps"], trim["mass_slug"], trim["g_eff_fps2"]
     a0 = trim["alpha_rad"]

@@ -21,7 +21,8 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from wingrock.jsbsim.xml_model import AeroModel
+from wingrock.jsbsim.lateral import paper_held
+from wingrock.jsbsim.xml_model import AeroModel, motion_state
 
 __all__ = [
     "RTOL",
@@ -53,9 +54,7 @@ class PaperFrame:
         self.V = reference["V_fps"]
         self.qbar = 0.5 * reference["rho_slug_ft3"] * self.V**2
         self.gV = reference["g_eff_fps2"] / self.V
-        self.held = dict(trim["held"])
-        if "velocities/mach" in self.held:
-            self.held["velocities/mach"] = reference["held"].get("velocities/mach", self.held["velocities/mach"])
+        self.held = paper_held(trim, reference)
         J13 = reference["Ixz"]
         self.J = np.array([[reference["Ixx"], 0.0, J13], [0.0, reference["Iyy"], 0.0], [J13, 0.0, reference["Izz"]]])
         self.Jinv = np.linalg.inv(self.J)
@@ -64,17 +63,7 @@ class PaperFrame:
         self.m_trim = self._table_moments(base)[1] if fitted is None else 0.0
 
     def _state(self, beta, theta, p, q, r, betadot):
-        return {
-            "alpha": self.a0 + theta,
-            "beta": beta,
-            "p": p,
-            "q": q,
-            "r": r,
-            "V": self.V,
-            "qbar": self.qbar,
-            "alphadot": q,
-            "betadot": betadot,
-        }
+        return motion_state(self.a0 + theta, self.V, self.qbar, beta, p, q, r, alphadot=q, betadot=betadot)
 
     def _table_moments(self, state):
         sums = self.aero.axis_sums(state, self.held)
@@ -169,17 +158,7 @@ class ExtendedFrame:
 
     def __call__(self, t, y, betadot=0.0, alphadot=0.0):
         beta, alpha, phi, theta, p, q, r = y
-        state = {
-            "alpha": alpha,
-            "beta": beta,
-            "p": p,
-            "q": q,
-            "r": r,
-            "V": self.V,
-            "qbar": self.qbar,
-            "alphadot": alphadot,
-            "betadot": betadot,
-        }
+        state = motion_state(alpha, self.V, self.qbar, beta, p, q, r, alphadot=alphadot, betadot=betadot)
         f_aero, m_aero = self.aero.body_loads(state, self.held, self.cg)
         F = np.asarray(f_aero, float) + self.f_other
         M = np.asarray(m_aero, float) + self.m_other

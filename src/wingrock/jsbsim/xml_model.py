@@ -35,6 +35,7 @@ __all__ = [
     "Function",
     "AeroModel",
     "STATE_PROPERTIES",
+    "motion_state",
     "FORCE_AXES",
     "MOMENT_AXES",
     "read_aero",
@@ -63,6 +64,24 @@ STATE_PROPERTIES = {
     "aero/alphadot-rad_sec": lambda s: s["alphadot"],
     "aero/betadot-rad_sec": lambda s: s["betadot"],
 }
+
+
+def motion_state(alpha, V, qbar, beta=0.0, p=0.0, q=0.0, r=0.0, alphadot=0.0, betadot=0.0) -> dict:
+    """The state the frames evaluate the functions at (the keys :data:`STATE_PROPERTIES` read): angles (rad),
+    body rates and angle rates (rad/s), speed (ft/s), dynamic pressure (psf); arrays broadcast."""
+    return {
+        "alpha": alpha,
+        "beta": beta,
+        "p": p,
+        "q": q,
+        "r": r,
+        "V": V,
+        "qbar": qbar,
+        "alphadot": alphadot,
+        "betadot": betadot,
+    }
+
+
 #: Force axes of ``<axis name=...>``: the three systems JSBSim accepts besides stability axes (which are
 #: not supported here), each with its native-to-body sign convention.
 FORCE_AXES = {
