@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from wingrock.errors import InputError
-from wingrock.jsbsim import analysis, check, fdm, lateral, xml_model
+from wingrock.jsbsim import analysis, catalog, check, fdm, lateral, xml_model
 from wingrock.outputs.files import read_table
 
 #: The altitude of the tests' trims (ft), as in config/config.yaml.
@@ -402,6 +402,7 @@ def test_the_jsbsim_target_writes_its_outputs_with_their_keys_and_columns(jsbsim
     assert set(history) == {"t", *(f"{c}_{m}" for m in ("table", "fit", "extended") for c in ("beta", "phi", "theta"))}
     report = (res / "report" / "jsbsim.md").read_text()
     assert "## JSBSim beside the project's models" in report
+    assert str(catalog.package_root()) not in report and str(jsbsim_build) not in report  # any machine reads it
     assert models["theory"]["statement"] in report
     assert f"{summary['max_eigenvalue_gap_1_s']:.2e} 1/s" in report
     assert f"{budget['shift_deg']:.3f} deg" in report

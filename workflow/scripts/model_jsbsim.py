@@ -14,7 +14,7 @@ def main(sm):
     alpha0 = float(sm.wildcards.alpha0)
     model = read_json(sm.input.model)
     onsets = read_json(sm.input.onsets)
-    study = analysis.Study(model["source"], model["open_loop"], cfg["altitude_ft"], *cfg["speed_scan_fps"])
+    study = analysis.Study(model["aircraft"], model["open_loop"], cfg["altitude_ft"], *cfg["speed_scan_fps"])
     columns = ("beta", "phi", "theta")
     names = ("table", "fit", "extended")
     try:

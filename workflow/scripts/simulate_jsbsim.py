@@ -12,7 +12,7 @@ def main(sm):
     cfg = sm.params.cfg
     alpha0 = float(sm.wildcards.alpha0)
     model = read_json(sm.input.model)
-    study = analysis.Study(model["source"], model["open_loop"], cfg["altitude_ft"], *cfg["speed_scan_fps"])
+    study = analysis.Study(model["aircraft"], model["open_loop"], cfg["altitude_ft"], *cfg["speed_scan_fps"])
     try:
         trim = study.trim(alpha0)
     except fdm.TrimFailed as err:  # a statement, not a failed build: the report says why there is no run

@@ -13,7 +13,7 @@ FRAMES = {"jsbsim": "jsbsim", "extended": frozenset(lateral.TERMS), "paper": fro
 def main(sm):
     cfg = sm.params.cfg
     model = read_json(sm.input.model)
-    study = analysis.Study(model["source"], model["open_loop"], cfg["altitude_ft"], *cfg["speed_scan_fps"])
+    study = analysis.Study(model["aircraft"], model["open_loop"], cfg["altitude_ft"], *cfg["speed_scan_fps"])
     log.info("speed scan: %d trims, %s", len(study.scan.speeds), study.scan.reason)
     a = cfg["alpha0_deg"]
     grid = np.round(np.arange(a["start"], a["stop"] + a["step"] / 2, a["step"]), 9)

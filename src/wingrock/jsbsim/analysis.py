@@ -59,13 +59,15 @@ def import_aircraft(spec: str, out_dir: str | Path) -> dict:
     src = catalog.locate(spec)
     aero = xml_model.read_aero(src)
     ol = openloop.write_open_loop(src, Path(out_dir) / f"{src.stem}_openloop", aero)
-    return {"source": str(src), "aero": aero.to_dict(), "open_loop": dict(ol)}
+    return {"aircraft": spec, "source": str(src), "aero": aero.to_dict(), "open_loop": dict(ol)}
 
 
 class Study:
     """JSBSim's trims of one aircraft at one altitude, with the project's frames beside them."""
 
     def __init__(self, source: str, open_loop: dict, altitude_ft: float, v_max_fps: float, v_min_fps: float):
+        """``source``: the aircraft's name in the package or its file (:func:`wingrock.jsbsim.catalog.locate`)."""
+        source = catalog.locate(str(source))
         self.aero = xml_model.read_aero(source)
         self.source = Path(source)
         self.open_loop = open_loop

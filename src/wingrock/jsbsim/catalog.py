@@ -9,7 +9,7 @@ from pathlib import Path
 
 from wingrock.errors import InputError
 
-__all__ = ["package_root", "locate", "aircraft_names"]
+__all__ = ["package_root", "locate", "aircraft_names", "display"]
 
 
 def package_root() -> Path:
@@ -42,3 +42,8 @@ def aircraft_names() -> list[str]:
     """Every aircraft of the package's aircraft folder that has ``<name>/<name>.xml``."""
     root = package_root() / "aircraft"
     return sorted(d.name for d in root.iterdir() if (d / f"{d.name}.xml").is_file())
+
+
+def display(text: str) -> str:
+    """``text`` with the installed package's folder written ``<jsbsim>``, for reports that any machine reads."""
+    return str(text).replace(str(package_root()), "<jsbsim>")

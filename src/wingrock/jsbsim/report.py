@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+from wingrock.jsbsim import catalog
 from wingrock.outputs.files import markdown_table
 
 __all__ = ["summary", "report"]
@@ -19,9 +20,12 @@ def summary(model: dict, trims: dict, onsets: dict, sims: list[dict], models: li
     first = {k: (v[0]["refined_deg"] if v else None) for k, v in onsets["onsets"].items()}
     return {
         "aircraft": model["aero"]["name"],
-        "source": model["source"],
+        "source": catalog.display(model["source"]),
         "held_at_trim": model["aero"]["held"],
-        "open_loop": {k: model["open_loop"][k] for k in ("driven", "held", "throttle_gain", "removed")},
+        "open_loop": {
+            **{k: model["open_loop"][k] for k in ("driven", "held", "throttle_gain")},
+            "removed": [catalog.display(r) for r in model["open_loop"]["removed"]],
+        },
         "trims": {
             "count": len(trims["trims"]),
             "alpha0_deg": [t["alpha0_deg"] for t in trims["trims"]],
