@@ -123,11 +123,12 @@ STUDY_SMALL = {
     },
 }
 #: The small configuration of the JSBSim build: the F-16 trimmed every 2 deg from 30 to 46 deg (both Hopf points
-#: inside), one open-loop simulation of 150 s.
+#: inside), open-loop simulations of 150 s at 38 deg (with the project's frames) and 40 deg (the sweep).
 JSBSIM_SMALL = {
     "jsbsim": {
         "alpha0_deg": {"start": 30, "stop": 46, "step": 2},
         "simulate_deg": [38],
+        "sweep_deg": {"start": 38, "stop": 40, "step": 2},
         "simulation": {"t_end_s": 150, "window_s": 60},
     }
 }

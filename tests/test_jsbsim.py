@@ -94,6 +94,18 @@ def test_the_imported_aerodynamics_give_jsbsims_own_forces_and_moments(f16):
 # --- open loop and trims ----------------------------------------------------------------------------
 
 
+def test_a_simulations_outcome_follows_its_measurements():
+    base = {"departed": False, "beta_amplitude_rad": 0.3, "beta_growth_rate_1_s": 0.0, "window_s": 60.0}
+    assert analysis.outcome(base) == "sustained"
+    assert analysis.outcome({**base, "beta_growth_rate_1_s": 0.2 / 60}) == "grows"
+    assert analysis.outcome({**base, "beta_growth_rate_1_s": -0.2 / 60}) == "decays"
+    assert analysis.outcome({**base, "beta_amplitude_rad": 1e-4}) == "settles"
+    assert analysis.outcome({**base, "departed": True}) == "departs"
+    edge = analysis.SUSTAINED_CHANGE / base["window_s"]
+    assert analysis.outcome({**base, "beta_growth_rate_1_s": 0.99 * edge}) == "sustained"
+    assert analysis.outcome({**base, "beta_growth_rate_1_s": 1.01 * edge}) == "grows"
+
+
 def test_the_open_loop_variant_keeps_its_surfaces_at_trim_where_the_original_moves_them(f16):
     """Under a sideslip disturbance the open-loop variant's surfaces do not move; the original F-16's flight
     control system moves them at once (so the check can fail)."""
@@ -342,6 +354,7 @@ def test_the_configuration_is_checked_before_any_job(tmp_path):
         "reference_deg": "auto",
         "speed_scan_fps": [900, 80],
         "simulate_deg": [36],
+        "sweep_deg": {"start": 30, "stop": 48, "step": 1},
         "simulation": {"t_end_s": 600, "beta0_deg": 1.0, "window_s": 60},
     }
     assert check.check_jsbsim_config(cfg) == "f16"
@@ -349,6 +362,11 @@ def test_the_configuration_is_checked_before_any_job(tmp_path):
         check.check_jsbsim_config({**cfg, "aircraft": "no_such_aircraft"})
     with pytest.raises(InputError, match="an angle lies outside"):
         check.check_jsbsim_config({**cfg, "simulate_deg": [60]})
+    with pytest.raises(InputError, match="the sweep's angles have one decimal and lie inside"):
+        check.check_jsbsim_config({**cfg, "sweep_deg": {"start": 45, "stop": 55, "step": 5}})
+    assert check.sweep_angles({"sweep_deg": {"start": 30, "stop": 31, "step": 0.1}}) == [
+        round(30 + 0.1 * k, 1) for k in range(11)
+    ]
     bad = _xml(tmp_path, GOOD_METRICS.format(body="<value>one</value>"))
     with pytest.raises(xml_model.XmlError, match=r"bad.xml:11: <value> holds no number"):
         check.check_jsbsim_config({**cfg, "aircraft": str(bad)})
@@ -406,7 +424,13 @@ def test_the_jsbsim_target_writes_its_outputs_with_their_keys_and_columns(jsbsim
     assert models["theory"]["statement"] in report
     assert f"{summary['max_eigenvalue_gap_1_s']:.2e} 1/s" in report
     assert f"{budget['shift_deg']:.3f} deg" in report
-    for name in ("fig_jsbsim_linear", "fig_jsbsim_histories"):
+    sweep = summary["sweep"]
+    assert [r["alpha0_deg"] for r in sweep] == [38.0, 40.0]
+    assert all(r["outcome"] in analysis.OUTCOMES for r in sweep)
+    plotted = read_table(res / "figures" / "fig_jsbsim_bifurcation.csv")
+    assert set(plotted) == {"alpha0_deg", "beta_amplitude_rad", "phi_amplitude_rad", "outcome"}
+    assert "## Where JSBSim's aircraft rocks (fig_jsbsim_bifurcation)" in report
+    for name in ("fig_jsbsim_linear", "fig_jsbsim_histories", "fig_jsbsim_bifurcation"):
         for ext in ("png", "pdf", "csv"):
             assert (res / "figures" / f"{name}.{ext}").stat().st_size > 0
 

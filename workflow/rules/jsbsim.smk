@@ -3,12 +3,13 @@
 # simulations (one job per angle), the figures and the report. Nothing here runs for the default target, and the
 # rules' library sources are input functions, read only when a JSBSim job is planned (a call for the default
 # target pays only for the check of the aircraft file).
-from wingrock.jsbsim.check import check_jsbsim_config
+from wingrock.jsbsim.check import check_jsbsim_config, sweep_angles
 
 #: results/<aircraft file stem>/ of the JSBSim aircraft.
 JSB_RES = f"results/{check_jsbsim_config(config['jsbsim'])}"
 JSB = f"{JSB_RES}/jsbsim"
 JSB_ANGLES = [angle_key(a) for a in config["jsbsim"]["simulate_deg"]]
+JSB_SWEEP = sorted({angle_key(a) for a in sweep_angles(config["jsbsim"])} | set(JSB_ANGLES), key=float)
 
 
 rule import_jsbsim:
@@ -93,8 +94,10 @@ rule plot_jsbsim:
         onsets=rules.trim_jsbsim.output.onsets,
         sims=expand(f"{JSB}/simulations/{{alpha0}}.csv", alpha0=JSB_ANGLES),
         models=expand(f"{JSB}/models/{{alpha0}}.csv", alpha0=JSB_ANGLES),
+        sweep=expand(f"{JSB}/simulations/{{alpha0}}.json", alpha0=JSB_SWEEP),
     output:
         linear=multiext(f"{JSB_RES}/figures/fig_jsbsim_linear", ".png", ".pdf", ".csv"),
+        bifurcation=multiext(f"{JSB_RES}/figures/fig_jsbsim_bifurcation", ".png", ".pdf", ".csv"),
         histories=multiext(f"{JSB_RES}/figures/fig_jsbsim_histories", ".png", ".pdf", ".csv"),
     log:
         f"{JSB_RES}/logs/plot_jsbsim.log",
@@ -113,6 +116,7 @@ rule write_jsbsim_report:
         onsets=rules.trim_jsbsim.output.onsets,
         sims=expand(f"{JSB}/simulations/{{alpha0}}.json", alpha0=JSB_ANGLES),
         models=expand(f"{JSB}/models/{{alpha0}}.json", alpha0=JSB_ANGLES),
+        sweep=expand(f"{JSB}/simulations/{{alpha0}}.json", alpha0=JSB_SWEEP),
     output:
         summary=f"{JSB}/summary.json",
         report=f"{JSB_RES}/report/jsbsim.md",

@@ -33,6 +33,7 @@ def main(sm):
         jsbsim_eigenvalues=[[complex(z).real, complex(z).imag] for z in trim["jsbsim_eigenvalues"]],
         jsbsim_modes=trim["jsbsim_modes"],
     )
+    result["outcome"] = analysis.outcome(result)
     result["statement"] = analysis.statement(result, trim)
     write_json(result, sm.output.json)
     log.info("%.1f deg: %s", alpha0, result["statement"])

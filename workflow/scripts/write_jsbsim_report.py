@@ -10,8 +10,9 @@ from wingrock.pipeline import run_step
 def main(sm):
     sims = [read_json(p) for p in sm.input.sims]
     models = [read_json(p) for p in sm.input.models]
+    sweep = [read_json(p) for p in sm.input.sweep]
     summary = report.summary(
-        read_json(sm.input.model), read_json(sm.input.trims), read_json(sm.input.onsets), sims, models
+        read_json(sm.input.model), read_json(sm.input.trims), read_json(sm.input.onsets), sims, models, sweep
     )
     write_json(summary, sm.output.summary)
     Path(sm.output.report).parent.mkdir(parents=True, exist_ok=True)

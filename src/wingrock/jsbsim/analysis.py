@@ -21,6 +21,8 @@ __all__ = [
     "RECORD",
     "record_for",
     "statement",
+    "OUTCOMES",
+    "outcome",
     "measure_frame",
     "frame_models",
     "SUSTAINED_CHANGE",
@@ -150,29 +152,45 @@ def measure_history(h: dict, window_s: float, theta0: float) -> dict:
     }
 
 
+#: What a JSBSim simulation shows (:func:`outcome`), one word each.
+OUTCOMES = ("sustained", "grows", "decays", "settles", "departs")
+
+
+def outcome(result: dict) -> str:
+    """The word of :data:`OUTCOMES` for a JSBSim simulation's measurements: a departure, a motion that settles
+    (beta amplitude below :data:`SETTLED_RAD`), sustained wing rock (the beta amplitude changes by less than
+    :data:`SUSTAINED_CHANGE` between the last two windows), or one that still grows or decays."""
+    if result["departed"]:
+        return "departs"
+    if result["beta_amplitude_rad"] < SETTLED_RAD:
+        return "settles"
+    change = result["beta_growth_rate_1_s"] * result["window_s"]
+    if abs(change) <= SUSTAINED_CHANGE:
+        return "sustained"
+    return "grows" if change > 0 else "decays"
+
+
 def statement(result: dict, trim: dict) -> str:
-    """What JSBSim's simulation shows, in one sentence: sustained wing rock (the beta amplitude changes by
-    less than :data:`SUSTAINED_CHANGE` between the last two windows), a motion that still grows or decays, one
-    that settles (amplitude below :data:`SETTLED_RAD`, with where it settled), or a departure, each with the
+    """What JSBSim's simulation shows (:func:`outcome`), in one sentence, with where the motion ended and the
     unstable modes of JSBSim's linearisation at the trim."""
     unstable = [m for m in trim["jsbsim_modes"] if m["eigenvalue"][0] > 1e-6]
     modes = ", ".join(f"{m['mode']} {m['eigenvalue'][0]:.4f}{m['eigenvalue'][1]:+.4f}j 1/s" for m in unstable) or "none"
     where = f"alpha {result['alpha_mean_end_deg']:.2f} deg and V {result['V_mean_end_fps']:.1f} ft/s at the end"
-    left = abs(result["alpha_mean_end_deg"] - trim["alpha0_deg"]) > 0.5
-    if left:
+    if abs(result["alpha_mean_end_deg"] - trim["alpha0_deg"]) > 0.5:
         where += " (the longitudinal motion left the trim)"
-    if result["departed"]:
+    kind = outcome(result)
+    if kind == "departs":
         return f"departs (|phi| > 90 deg or alpha outside 0-90 deg); unstable modes at the trim: {modes}"
-    if result["beta_amplitude_rad"] < SETTLED_RAD:
+    if kind == "settles":
         return f"no sustained oscillation: the motion settles, {where}; unstable modes at the trim: {modes}"
-    change = result["beta_growth_rate_1_s"] * result["window_s"]
     amp = (
         f"beta {result['beta_amplitude_rad']:.3f} rad, phi {result['phi_amplitude_rad']:.3f} rad at "
         f"{result['frequency_rad_s']:.3f} rad/s, {where}"
     )
-    if abs(change) <= SUSTAINED_CHANGE:
+    if kind == "sustained":
         return f"sustained wing rock: {amp}"
-    return f"the oscillation still {'grows' if change > 0 else 'decays'} ({change:+.0%} in the last window): {amp}"
+    change = result["beta_growth_rate_1_s"] * result["window_s"]
+    return f"the oscillation still {kind} ({change:+.0%} in the last window): {amp}"
 
 
 def measure_frame(h: dict, window_s: float) -> dict:

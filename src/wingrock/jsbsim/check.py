@@ -3,10 +3,12 @@ unsupported file stops before any job with one line naming the file, the line an
 
 from __future__ import annotations
 
+import math
+
 from wingrock.errors import InputError
 from wingrock.jsbsim import catalog, xml_model
 
-__all__ = ["check_jsbsim_config"]
+__all__ = ["check_jsbsim_config", "sweep_angles"]
 
 
 def check_jsbsim_config(cfg: dict) -> str:
@@ -41,4 +43,21 @@ def check_jsbsim_config(cfg: dict) -> str:
                 f"an angle lies outside jsbsim.alpha0_deg ({a['start']} to {a['stop']} deg)",
                 angle,
             )
+    for angle in sweep_angles(cfg):
+        if not (a["start"] <= angle <= a["stop"] and round(angle, 1) == angle):
+            raise InputError(
+                f"--config jsbsim.sweep_deg={cfg['sweep_deg']}",
+                "the sweep's angles have one decimal "
+                f"and lie inside jsbsim.alpha0_deg ({a['start']} to {a['stop']} deg)",
+                angle,
+            )
     return path.stem
+
+
+def sweep_angles(cfg: dict) -> list[float]:
+    """The angles of ``jsbsim.sweep_deg`` (deg, one decimal)."""
+    s = cfg["sweep_deg"]
+    if not s["start"] <= s["stop"]:
+        raise InputError(f"--config jsbsim.sweep_deg={s}", "start must not lie above stop")
+    n = int(math.floor((s["stop"] - s["start"]) / s["step"] + 1e-9)) + 1
+    return [round(s["start"] + k * s["step"], 1) for k in range(n)]

@@ -12,7 +12,7 @@ import numpy as np  # noqa: E402
 
 from wingrock.outputs.figures import save_figure, style  # noqa: E402
 
-__all__ = ["fig_jsbsim_linear", "fig_jsbsim_histories"]
+__all__ = ["fig_jsbsim_linear", "fig_jsbsim_histories", "fig_jsbsim_bifurcation", "OUTCOME_MARKERS"]
 
 _FRAMES = (
     ("jsbsim", "JSBSim linearisation", "k", "-"),
@@ -72,3 +72,48 @@ def fig_jsbsim_histories(histories: dict, models: dict, stem: str):
         fig.legend(handles, labels, loc="outside lower center", ncol=2)
         save_figure(fig, stem)
         plt.close(fig)
+
+
+#: Marker of each outcome of a JSBSim simulation (wingrock.jsbsim.analysis.OUTCOMES).
+OUTCOME_MARKERS = {
+    "sustained": ("o", "k", "sustained wing rock"),
+    "grows": ("^", "C3", "still growing"),
+    "decays": ("v", "C0", "still decaying"),
+    "settles": ("x", "C2", "settles (amplitude 0)"),
+    "departs": ("s", "C1", "departs"),
+}
+
+
+def fig_jsbsim_bifurcation(sweep: list[dict], onsets: dict, stem: str) -> dict:
+    """JSBSim's beta and phi amplitude after the transient against alpha0, each point marked by what the
+    motion does, with the Hopf points of JSBSim's linearisation and the paper frame's onset; returns the
+    plotted data."""
+    rows = sorted((r for r in sweep if r.get("trimmed", True)), key=lambda r: r["alpha0_deg"])
+    data = {
+        "alpha0_deg": np.array([r["alpha0_deg"] for r in rows]),
+        "beta_amplitude_rad": np.array([r["beta_amplitude_rad"] for r in rows]),
+        "phi_amplitude_rad": np.array([r["phi_amplitude_rad"] for r in rows]),
+        "outcome": np.array([r["outcome"] for r in rows]),
+    }
+    with style():
+        fig, axes = plt.subplots(2, 1, sharex=True, figsize=(6.0, 5.0))
+        for ax, key, label in zip(axes, ("beta_amplitude_rad", "phi_amplitude_rad"), (r"$\beta$", r"$\phi$")):
+            for kind, (marker, color, text) in OUTCOME_MARKERS.items():
+                sel = data["outcome"] == kind
+                if sel.any():
+                    ax.plot(
+                        data["alpha0_deg"][sel], np.degrees(data[key][sel]), marker, color=color, ls="none", label=text
+                    )
+            for frame, color, ls, text in (
+                ("jsbsim", "k", "-", "Hopf points, JSBSim's linearisation"),
+                ("paper", "C0", ":", "Hopf points, paper's frame"),
+            ):
+                for k, o in enumerate(onsets["onsets"][frame]):
+                    ax.axvline(o["refined_deg"], color=color, ls=ls, lw=0.8, label=text if k == 0 else None)
+            ax.set_ylabel(f"{label} amplitude (deg)")
+        axes[0].set_title("JSBSim, open loop: amplitude after the transient")
+        axes[1].set_xlabel(r"$\alpha_0$ (deg)")
+        axes[0].legend(loc="upper left", fontsize=8)
+        save_figure(fig, stem)
+        plt.close(fig)
+    return data

@@ -15,7 +15,7 @@ def _fmt(x, digits=4):
     return "-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f"{x:.{digits}f}"
 
 
-def summary(model: dict, trims: dict, onsets: dict, sims: list[dict], models: list[dict]) -> dict:
+def summary(model: dict, trims: dict, onsets: dict, sims: list[dict], models: list[dict], sweep: list[dict]) -> dict:
     """summary.json of a JSBSim aircraft."""
     first = {k: (v[0]["refined_deg"] if v else None) for k, v in onsets["onsets"].items()}
     return {
@@ -40,6 +40,10 @@ def summary(model: dict, trims: dict, onsets: dict, sims: list[dict], models: li
         "statement": onsets["statement"],
         "simulations": {f"{s['alpha0_deg']:.1f}": s for s in sims},
         "paper_frame_models": {f"{m['alpha0_deg']:.1f}": m for m in models},
+        "sweep": [
+            {k: r.get(k) for k in ("alpha0_deg", "outcome", "beta_amplitude_rad", "phi_amplitude_rad", "statement")}
+            for r in sorted(sweep, key=lambda r: r["alpha0_deg"])
+        ],
     }
 
 
@@ -136,8 +140,26 @@ def report(summary: dict) -> str:
         "measurements are those of this run.",
         "",
     ]
+    lines += _sweep_section(s)
     lines += _models_section(s)
     return "\n".join(lines)
+
+
+def _sweep_section(s: dict) -> list[str]:
+    """Where JSBSim's aircraft rocks along alpha0 (fig_jsbsim_bifurcation)."""
+    lines = ["## Where JSBSim's aircraft rocks (fig_jsbsim_bifurcation)", ""]
+    rows = [
+        [
+            f"{r['alpha0_deg']:.1f}",
+            r.get("outcome") or "-",
+            _fmt(r["beta_amplitude_rad"], 3),
+            _fmt(r["phi_amplitude_rad"], 3),
+        ]
+        for r in s["sweep"]
+    ]
+    lines += markdown_table(["alpha0 (deg)", "JSBSim's motion", "beta amplitude (rad)", "phi amplitude (rad)"], rows)
+    lines.append("")
+    return lines
 
 
 def _cell(r: dict) -> str:
