@@ -275,6 +275,29 @@ def test_the_paper_frame_of_the_tables_at_rest_stays_at_rest(f16):
     assert np.allclose(frame(0.0, np.zeros(6)), 0.0, atol=1e-12)
 
 
+def test_the_onsets_sensitivity_to_a_table_is_the_shift_of_the_refined_hopf_point(f16):
+    """The eigenvalue-derivative sensitivity of the extended frame's Hopf point against the Hopf points
+    refined by trimming for the function 0.3 % larger and smaller (a secant close to the Hopf point, where
+    the interpolated tables are smooth in alpha0)."""
+    import copy
+
+    imported, study = f16
+    reference = study.trim(35.0)
+    terms = frozenset(lateral.TERMS)
+    hopf = study.refine(34.0, 36.0, terms, reference)
+    rows = analysis.onset_sensitivities(study, hopf)
+    top = rows[0]
+    assert top["function"] == "aero/coefficient/Clp"  # the roll damping drives the F-16's onset
+    shifts = []
+    for factor in (1.003, 0.997):
+        variant = copy.copy(study)
+        variant.aero = study.aero.scaled({top["function"]: factor})
+        shifts.append(variant.refine(34.0, 36.0, terms, reference))
+    secant = (shifts[0] - shifts[1]) / (np.log(1.003) - np.log(0.997))
+    assert secant == pytest.approx(top["dalpha_dlns_deg"], rel=0.02)
+    assert all(abs(r["dalpha_dlns_deg"]) <= abs(top["dalpha_dlns_deg"]) for r in rows)
+
+
 # --- the budget --------------------------------------------------------------------------------------
 
 
@@ -430,7 +453,11 @@ def test_the_jsbsim_target_writes_its_outputs_with_their_keys_and_columns(jsbsim
     plotted = read_table(res / "figures" / "fig_jsbsim_bifurcation.csv")
     assert set(plotted) == {"alpha0_deg", "beta_amplitude_rad", "phi_amplitude_rad", "outcome"}
     assert "## Where JSBSim's aircraft rocks (fig_jsbsim_bifurcation)" in report
-    for name in ("fig_jsbsim_linear", "fig_jsbsim_histories", "fig_jsbsim_bifurcation"):
+    sens = summary["sensitivity"]
+    assert sens["hopf_deg"] == pytest.approx(onsets["extended"][0]["refined_deg"])
+    assert {"function", "axis", "dalpha_dlns_deg", "shift_10pct_deg", "dre_dlns_1_s"} <= set(sens["rows"][0])
+    assert "## Which table drives the onset (fig_jsbsim_sensitivity)" in report
+    for name in ("fig_jsbsim_linear", "fig_jsbsim_histories", "fig_jsbsim_bifurcation", "fig_jsbsim_sensitivity"):
         for ext in ("png", "pdf", "csv"):
             assert (res / "figures" / f"{name}.{ext}").stat().st_size > 0
 

@@ -87,7 +87,7 @@ rule model_jsbsim:
 
 
 rule plot_jsbsim:
-    """The Dutch-roll eigenvalue along alpha0 in JSBSim and both frames; JSBSim's time histories."""
+    """The Dutch roll along alpha0, the time histories, JSBSim's sweep and the onset's sensitivities."""
     input:
         code=lambda w: source_files("workflow/scripts/plot_jsbsim.py"),
         linear=rules.trim_jsbsim.output.linear,
@@ -98,6 +98,7 @@ rule plot_jsbsim:
     output:
         linear=multiext(f"{JSB_RES}/figures/fig_jsbsim_linear", ".png", ".pdf", ".csv"),
         bifurcation=multiext(f"{JSB_RES}/figures/fig_jsbsim_bifurcation", ".png", ".pdf", ".csv"),
+        sensitivity=multiext(f"{JSB_RES}/figures/fig_jsbsim_sensitivity", ".png", ".pdf", ".csv"),
         histories=multiext(f"{JSB_RES}/figures/fig_jsbsim_histories", ".png", ".pdf", ".csv"),
     log:
         f"{JSB_RES}/logs/plot_jsbsim.log",

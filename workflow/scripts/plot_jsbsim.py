@@ -10,14 +10,16 @@ from wingrock.pipeline import run_step
 
 
 def main(sm):
-    linear_stem, histories_stem, bifurcation_stem = (
-        str(Path(out[0]).with_suffix("")) for out in (sm.output.linear, sm.output.histories, sm.output.bifurcation)
+    linear_stem, histories_stem, bifurcation_stem, sensitivity_stem = (
+        str(Path(out[0]).with_suffix(""))
+        for out in (sm.output.linear, sm.output.histories, sm.output.bifurcation, sm.output.sensitivity)
     )
     linear = read_table(sm.input.linear)
     onsets = read_json(sm.input.onsets)
     figures.fig_jsbsim_linear(linear, onsets, linear_stem)
     plotted = figures.fig_jsbsim_bifurcation([read_json(p) for p in sm.input.sweep], onsets, bifurcation_stem)
     write_table(f"{bifurcation_stem}.csv", plotted)
+    write_table(f"{sensitivity_stem}.csv", figures.fig_jsbsim_sensitivity(onsets["sensitivity"], sensitivity_stem))
     write_table(f"{linear_stem}.csv", linear)
     histories = {Path(p).stem: read_table(p) for p in sm.input.sims}
     models = {Path(p).stem: read_table(p) for p in sm.input.models}

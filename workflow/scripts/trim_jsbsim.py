@@ -53,6 +53,7 @@ def main(sm):
                 "scan_stop": study.scan.reason,
                 "max_eigenvalue_gap": None,
                 "statement": statement,
+                "sensitivity": None,
             },
             sm.output.onsets,
         )
@@ -88,6 +89,8 @@ def main(sm):
         losses = [x for x, kind in lateral.crossings(angles, np.array(re)) if kind == "loss"]
         return losses[0] if losses else np.nan
 
+    losses = [o["refined_deg"] for o in onsets["extended"] if o["kind"] == "loss"]
+    sensitivity = {"hopf_deg": losses[0], "rows": analysis.onset_sensitivities(study, losses[0])} if losses else None
     values = {}
     shares = lateral.shapley(lambda s: values.setdefault(s, first_loss(s)))
     total = values[frozenset(lateral.TERMS)] - values[frozenset()]
@@ -106,6 +109,7 @@ def main(sm):
             "onsets": onsets,
             "budget": budget,
             "failures": failures,
+            "sensitivity": sensitivity,
             "scan_stop": study.scan.reason,
             "statement": f"{len(trims)} of {len(grid)} trims",
             "max_eigenvalue_gap": float(

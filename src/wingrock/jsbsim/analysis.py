@@ -25,6 +25,9 @@ __all__ = [
     "outcome",
     "measure_frame",
     "frame_models",
+    "onset_sensitivities",
+    "SCALE_STEP",
+    "ALPHA_STEP_DEG",
     "SUSTAINED_CHANGE",
     "SETTLED_RAD",
 ]
@@ -312,3 +315,44 @@ def frame_models(study: Study, alpha0_deg: float, reference_deg: float, sim: dic
         "simulations": sims,
     }
     return results, histories
+
+
+#: Relative change of a function's scale in the central differences of :func:`onset_sensitivities`, and the
+#: half-width (deg) of the trims around the Hopf point that give d Re(lambda_DR) / d alpha0.
+SCALE_STEP, ALPHA_STEP_DEG = 1e-4, 0.02
+
+
+def onset_sensitivities(study: Study, hopf_deg: float) -> list[dict]:
+    """Which table drives the onset: for every function of the side force and the rolling and yawing moments,
+    the shift of the extended frame's Hopf point per relative change of that function,
+
+        d alpha_H / d ln s = - (d Re lambda_DR / d ln s) / (d Re lambda_DR / d alpha0),
+
+    at the trim of the Hopf point (these functions vanish at a symmetric trim, so the trims do not change).
+    Sorted by the size of the shift; ``shift_10pct_deg`` is the shift for a 10 % larger function."""
+    terms = frozenset(lateral.TERMS)
+    trim = study.trim(hopf_deg)
+    lo, hi = study.trim(hopf_deg - ALPHA_STEP_DEG), study.trim(hopf_deg + ALPHA_STEP_DEG)
+    slope = (
+        lateral.dutch_roll(lateral.frame_matrix(study.aero, hi, hi, terms)).real
+        - lateral.dutch_roll(lateral.frame_matrix(study.aero, lo, lo, terms)).real
+    ) / (2 * ALPHA_STEP_DEG)
+    out = []
+    for axis in ("SIDE", "Y", "ROLL", "L", "YAW", "N"):
+        for name in {**study.aero.forces, **study.aero.moments}.get(axis, []):
+            re = [
+                lateral.dutch_roll(lateral.frame_matrix(study.aero.scaled({name: 1 + s}), trim, trim, terms)).real
+                for s in (SCALE_STEP, -SCALE_STEP)
+            ]
+            d_re = (re[0] - re[1]) / (2 * SCALE_STEP)
+            per_log = -d_re / slope
+            out.append(
+                {
+                    "function": name,
+                    "axis": axis,
+                    "dre_dlns_1_s": d_re,
+                    "dalpha_dlns_deg": per_log,
+                    "shift_10pct_deg": 0.1 * per_log,
+                }
+            )
+    return sorted(out, key=lambda r: -abs(r["dalpha_dlns_deg"]))

@@ -12,7 +12,13 @@ import numpy as np  # noqa: E402
 
 from wingrock.outputs.figures import save_figure, style  # noqa: E402
 
-__all__ = ["fig_jsbsim_linear", "fig_jsbsim_histories", "fig_jsbsim_bifurcation", "OUTCOME_MARKERS"]
+__all__ = [
+    "fig_jsbsim_linear",
+    "fig_jsbsim_histories",
+    "fig_jsbsim_bifurcation",
+    "fig_jsbsim_sensitivity",
+    "OUTCOME_MARKERS",
+]
 
 _FRAMES = (
     ("jsbsim", "JSBSim linearisation", "k", "-"),
@@ -114,6 +120,30 @@ def fig_jsbsim_bifurcation(sweep: list[dict], onsets: dict, stem: str) -> dict:
         axes[0].set_title("JSBSim, open loop: amplitude after the transient")
         axes[1].set_xlabel(r"$\alpha_0$ (deg)")
         axes[0].legend(loc="upper left", fontsize=8)
+        save_figure(fig, stem)
+        plt.close(fig)
+    return data
+
+
+def fig_jsbsim_sensitivity(sensitivity: dict | None, stem: str) -> dict:
+    """The shift of the extended frame's Hopf point for a 10 % larger function, one bar per function that
+    moves it; returns the plotted data."""
+    rows = [r for r in (sensitivity or {}).get("rows", []) if abs(r["dalpha_dlns_deg"]) > 1e-9]
+    data = {
+        "function": np.array([r["function"] for r in rows], dtype=str),
+        "shift_10pct_deg": np.array([r["shift_10pct_deg"] for r in rows]),
+    }
+    with style():
+        fig, ax = plt.subplots(figsize=(6.0, 0.35 * max(len(rows), 3) + 1.2))
+        y = np.arange(len(rows))[::-1]
+        ax.barh(y, data["shift_10pct_deg"], color=["C3" if v > 0 else "C0" for v in data["shift_10pct_deg"]])
+        ax.set_yticks(y, [n.split("/")[-1] for n in data["function"]])
+        ax.axvline(0.0, color="0.3", lw=0.8)
+        ax.set_xlabel("shift of the onset for the function 10 % larger (deg)")
+        title = (
+            "no onset in the range" if not rows else f"the onset at {sensitivity['hopf_deg']:.2f} deg (extended frame)"
+        )
+        ax.set_title(f"Which table drives the onset: {title}")
         save_figure(fig, stem)
         plt.close(fig)
     return data

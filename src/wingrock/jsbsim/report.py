@@ -38,6 +38,7 @@ def summary(model: dict, trims: dict, onsets: dict, sims: list[dict], models: li
         "reference_deg": onsets["reference_deg"],
         "max_eigenvalue_gap_1_s": onsets["max_eigenvalue_gap"],
         "statement": onsets["statement"],
+        "sensitivity": onsets["sensitivity"],
         "simulations": {f"{s['alpha0_deg']:.1f}": s for s in sims},
         "paper_frame_models": {f"{m['alpha0_deg']:.1f}": m for m in models},
         "sweep": [
@@ -140,9 +141,33 @@ def report(summary: dict) -> str:
         "measurements are those of this run.",
         "",
     ]
+    lines += _sensitivity_section(s)
     lines += _sweep_section(s)
     lines += _models_section(s)
     return "\n".join(lines)
+
+
+def _sensitivity_section(s: dict) -> list[str]:
+    """Which table drives the onset (fig_jsbsim_sensitivity)."""
+    sens = s["sensitivity"]
+    if not sens:
+        return []
+    rows = [
+        [f"`{r['function']}`", r["axis"], f"{r['dalpha_dlns_deg']:+.3f}", f"{r['shift_10pct_deg']:+.3f}"]
+        for r in sens["rows"]
+        if abs(r["dalpha_dlns_deg"]) > 1e-9
+    ]
+    lines = [
+        "## Which table drives the onset (fig_jsbsim_sensitivity)",
+        "",
+        f"The extended frame's Hopf point at {sens['hopf_deg']:.4f} deg moves, per relative change of each "
+        "function of the side force and the rolling and yawing moments (the functions that vanish there are "
+        "left out), by:",
+        "",
+    ]
+    lines += markdown_table(["function", "axis", "d alpha_H / d ln s (deg)", "for +10 % (deg)"], rows)
+    lines.append("")
+    return lines
 
 
 def _sweep_section(s: dict) -> list[str]:

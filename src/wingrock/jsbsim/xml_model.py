@@ -16,6 +16,7 @@ file, the line and the element. What the functions read is sorted into
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from dataclasses import dataclass, field
@@ -421,6 +422,15 @@ class AeroModel:
     functions: dict
     held: dict
     notes: list
+    scales: dict = field(default_factory=dict)
+
+    def scaled(self, scales: dict) -> AeroModel:
+        """The same aircraft with the named axis functions multiplied by the given factors (a sensitivity's
+        variant; the file's own helper functions are not scaled)."""
+        unknown = set(scales) - {n for names in {**self.forces, **self.moments}.values() for n in names}
+        if unknown:
+            raise KeyError(f"no axis function {sorted(unknown)[0]!r} in {self.path}")
+        return dataclasses.replace(self, scales={**self.scales, **scales})
 
     def reads(self) -> set[str]:
         out: set[str] = set()
@@ -459,7 +469,7 @@ class AeroModel:
         for axis, names in {**self.forces, **self.moments}.items():
             total = 0.0
             for n in names:
-                total = total + self.functions[n].evaluate(read)
+                total = total + self.scales.get(n, 1.0) * self.functions[n].evaluate(read)
             out[axis] = total
         return out
 
