@@ -143,13 +143,15 @@ properties:
         type: array
         items: {$ref: "#/$defs/angle"}
       sweep_deg:
-        type: object
-        additionalProperties: false
-        properties:
-          start: {$ref: "#/$defs/angle"}
-          stop: {$ref: "#/$defs/angle"}
-          step: {type: number, exclusiveMinimum: 0, maximum: 20}
-        required: [start, stop, step]
+        oneOf:
+          - const: auto
+          - type: object
+            additionalProperties: false
+            properties:
+              start: {$ref: "#/$defs/angle"}
+              stop: {$ref: "#/$defs/angle"}
+              step: {type: number, exclusiveMinimum: 0, maximum: 20}
+            required: [start, stop, step]
       simulation:
         type: object
         additionalProperties: false

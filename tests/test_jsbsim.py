@@ -387,9 +387,10 @@ def test_the_configuration_is_checked_before_any_job(tmp_path):
         check.check_jsbsim_config({**cfg, "simulate_deg": [60]})
     with pytest.raises(InputError, match="the sweep's angles have one decimal and lie inside"):
         check.check_jsbsim_config({**cfg, "sweep_deg": {"start": 45, "stop": 55, "step": 5}})
-    assert check.sweep_angles({"sweep_deg": {"start": 30, "stop": 31, "step": 0.1}}) == [
+    assert check.sweep_angles({**cfg, "sweep_deg": {"start": 30, "stop": 31, "step": 0.1}}) == [
         round(30 + 0.1 * k, 1) for k in range(11)
     ]
+    assert check.sweep_angles({**cfg, "sweep_deg": "auto"}) == [float(a) for a in range(20, 51)]
     bad = _xml(tmp_path, GOOD_METRICS.format(body="<value>one</value>"))
     with pytest.raises(xml_model.XmlError, match=r"bad.xml:11: <value> holds no number"):
         check.check_jsbsim_config({**cfg, "aircraft": str(bad)})
@@ -487,3 +488,21 @@ def test_jsbsims_modes_are_named_by_their_eigenvectors(f16):
     assert abs(names["Dutch roll"] - lateral.dutch_roll(np.array(trim["jsbsim_lateral"]))) < 1e-9
     divergence = names["longitudinal divergence"]
     assert divergence.real > 0 and np.min(np.abs(lateral_ev - divergence)) > 1e-3
+
+
+def test_a_bad_jsbsim_configuration_stops_before_any_job_with_one_line(tmp_path):
+    """A sweep outside the trimmed range and an aircraft file with a non-number, each through Snakemake: one
+    line naming the key or the file, line and element, exit 1, nothing built."""
+    from builds import OUTPUT_DIR, run_snakemake
+
+    bad = _xml(tmp_path, GOOD_METRICS.format(body="<value>one</value>"))
+    cases = (
+        ({"jsbsim": {"sweep_deg": {"start": 45, "stop": 60, "step": 5}}}, "--config jsbsim.sweep_deg="),
+        ({"jsbsim": {"aircraft": str(bad)}}, f"{bad}:11: <value> holds no number (one)"),
+    )
+    for k, (overrides, expected) in enumerate(cases):
+        workdir = OUTPUT_DIR / f"jsbsim_bad_{k}"
+        proc = run_snakemake(workdir, ["jsbsim", "-n"], overrides, check=False)
+        lines = [ln for ln in proc.stderr.splitlines() if ln.strip()]
+        assert proc.returncode == 1 and lines[-1].startswith(expected), proc.stderr[-2000:]
+        assert "Traceback" not in proc.stderr and not (workdir / "results").exists()

@@ -3,10 +3,10 @@
 # simulations (one job per angle), the figures and the report. Nothing here runs for the default target, and the
 # rules' library sources are input functions, read only when a JSBSim job is planned (a call for the default
 # target pays only for the check of the aircraft file).
-from wingrock.jsbsim.check import check_jsbsim_config, sweep_angles
+from wingrock.jsbsim.check import check_jsbsim_at_start, sweep_angles
 
 #: results/<aircraft file stem>/ of the JSBSim aircraft.
-JSB_RES = f"results/{check_jsbsim_config(config['jsbsim'])}"
+JSB_RES = f"results/{check_jsbsim_at_start(config['jsbsim'])}"
 JSB = f"{JSB_RES}/jsbsim"
 JSB_ANGLES = [angle_key(a) for a in config["jsbsim"]["simulate_deg"]]
 JSB_SWEEP = sorted({angle_key(a) for a in sweep_angles(config["jsbsim"])} | set(JSB_ANGLES), key=float)

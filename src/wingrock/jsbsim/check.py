@@ -4,11 +4,12 @@ unsupported file stops before any job with one line naming the file, the line an
 from __future__ import annotations
 
 import math
+import sys
 
 from wingrock.errors import InputError
 from wingrock.jsbsim import catalog, xml_model
 
-__all__ = ["check_jsbsim_config", "sweep_angles"]
+__all__ = ["check_jsbsim_config", "sweep_angles", "check_jsbsim_at_start"]
 
 
 def check_jsbsim_config(cfg: dict) -> str:
@@ -54,9 +55,19 @@ def check_jsbsim_config(cfg: dict) -> str:
     return path.stem
 
 
+def check_jsbsim_at_start(cfg: dict) -> str:
+    """For the Snakefile: :func:`check_jsbsim_config`; a bad input prints its one line to stderr and exits 1,
+    before any job (as :func:`wingrock.inputs.checks.check_at_start`)."""
+    try:
+        return check_jsbsim_config(cfg)
+    except InputError as err:
+        print(err, file=sys.stderr)
+        sys.exit(1)
+
+
 def sweep_angles(cfg: dict) -> list[float]:
-    """The angles of ``jsbsim.sweep_deg`` (deg, one decimal)."""
-    s = cfg["sweep_deg"]
+    """The angles of ``jsbsim.sweep_deg`` (deg, one decimal); ``auto``: every angle of ``jsbsim.alpha0_deg``."""
+    s = cfg["alpha0_deg"] if cfg["sweep_deg"] == "auto" else cfg["sweep_deg"]
     if not s["start"] <= s["stop"]:
         raise InputError(f"--config jsbsim.sweep_deg={s}", "start must not lie above stop")
     n = int(math.floor((s["stop"] - s["start"]) / s["step"] + 1e-9)) + 1
