@@ -102,8 +102,8 @@ ensemble:
 # by scanning the speed from speed_scan_fps[0] down to speed_scan_fps[1] ft/s. The paper's frame flies the
 # flight condition of the trim at reference_deg (auto: the middle of the range). JSBSim's open-loop simulations
 # start from the trim at each of simulate_deg with the sideslip beta0_deg and fly t_end_s seconds; the last
-# window_s seconds are measured. JSBSim alone also flies the angles of sweep_deg ({start, stop, step} in deg;
-# auto: every angle of alpha0_deg), for fig_jsbsim_bifurcation.
+# window_s seconds are measured. JSBSim alone also flies the angles of sweep_angles_deg ({start, stop, step} in
+# deg; auto: every angle of alpha0_deg), for fig_jsbsim_bifurcation.
 jsbsim:
   aircraft: f16
   altitude_ft: 10000
@@ -111,7 +111,7 @@ jsbsim:
   reference_deg: auto
   speed_scan_fps: [900, 80]
   simulate_deg: [36, 38, 40]
-  sweep_deg: auto
+  sweep_angles_deg: auto
   simulation:
     t_end_s: 600
     beta0_deg: 1.0

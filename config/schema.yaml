@@ -142,7 +142,7 @@ properties:
       simulate_deg:
         type: array
         items: {$ref: "#/$defs/angle"}
-      sweep_deg:
+      sweep_angles_deg:
         oneOf:
           - const: auto
           - type: object
@@ -160,7 +160,7 @@ properties:
           beta0_deg: {type: number, exclusiveMinimum: 0, maximum: 30}
           window_s: {type: number, exclusiveMinimum: 0}
         required: [t_end_s, beta0_deg, window_s]
-    required: [aircraft, altitude_ft, alpha0_deg, reference_deg, speed_scan_fps, simulate_deg, sweep_deg, simulation]
+    required: [aircraft, altitude_ft, alpha0_deg, reference_deg, speed_scan_fps, simulate_deg, sweep_angles_deg, simulation]
 required: [aircraft, reading, readings, kinematics, alpha0_grid, figure_angles, cases_deg, simulation, continuation,
            theory, study, ensemble, jsbsim]
 $defs:

@@ -128,7 +128,7 @@ JSBSIM_SMALL = {
     "jsbsim": {
         "alpha0_deg": {"start": 30, "stop": 46, "step": 2},
         "simulate_deg": [38],
-        "sweep_deg": {"start": 38, "stop": 40, "step": 2},
+        "sweep_angles_deg": {"start": 38, "stop": 40, "step": 2},
         "simulation": {"t_end_s": 150, "window_s": 60},
     }
 }

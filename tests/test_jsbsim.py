@@ -377,7 +377,7 @@ def test_the_configuration_is_checked_before_any_job(tmp_path):
         "reference_deg": "auto",
         "speed_scan_fps": [900, 80],
         "simulate_deg": [36],
-        "sweep_deg": {"start": 30, "stop": 48, "step": 1},
+        "sweep_angles_deg": {"start": 30, "stop": 48, "step": 1},
         "simulation": {"t_end_s": 600, "beta0_deg": 1.0, "window_s": 60},
     }
     assert check.check_jsbsim_config(cfg) == "f16"
@@ -386,11 +386,11 @@ def test_the_configuration_is_checked_before_any_job(tmp_path):
     with pytest.raises(InputError, match="an angle lies outside"):
         check.check_jsbsim_config({**cfg, "simulate_deg": [60]})
     with pytest.raises(InputError, match="the sweep's angles have one decimal and lie inside"):
-        check.check_jsbsim_config({**cfg, "sweep_deg": {"start": 45, "stop": 55, "step": 5}})
-    assert check.sweep_angles({**cfg, "sweep_deg": {"start": 30, "stop": 31, "step": 0.1}}) == [
+        check.check_jsbsim_config({**cfg, "sweep_angles_deg": {"start": 45, "stop": 55, "step": 5}})
+    assert check.sweep_angles({**cfg, "sweep_angles_deg": {"start": 30, "stop": 31, "step": 0.1}}) == [
         round(30 + 0.1 * k, 1) for k in range(11)
     ]
-    assert check.sweep_angles({**cfg, "sweep_deg": "auto"}) == [float(a) for a in range(20, 51)]
+    assert check.sweep_angles({**cfg, "sweep_angles_deg": "auto"}) == [float(a) for a in range(20, 51)]
     bad = _xml(tmp_path, GOOD_METRICS.format(body="<value>one</value>"))
     with pytest.raises(xml_model.XmlError, match=r"bad.xml:11: <value> holds no number"):
         check.check_jsbsim_config({**cfg, "aircraft": str(bad)})
@@ -497,7 +497,7 @@ def test_a_bad_jsbsim_configuration_stops_before_any_job_with_one_line(tmp_path)
 
     bad = _xml(tmp_path, GOOD_METRICS.format(body="<value>one</value>"))
     cases = (
-        ({"jsbsim": {"sweep_deg": {"start": 45, "stop": 60, "step": 5}}}, "--config jsbsim.sweep_deg="),
+        ({"jsbsim": {"sweep_angles_deg": {"start": 45, "stop": 60, "step": 5}}}, "--config jsbsim.sweep_angles_deg="),
         ({"jsbsim": {"aircraft": str(bad)}}, f"{bad}:11: <value> holds no number (one)"),
     )
     for k, (overrides, expected) in enumerate(cases):

@@ -47,7 +47,7 @@ def check_jsbsim_config(cfg: dict) -> str:
     for angle in sweep_angles(cfg):
         if not (a["start"] <= angle <= a["stop"] and round(angle, 1) == angle):
             raise InputError(
-                f"--config jsbsim.sweep_deg={cfg['sweep_deg']}",
+                f"--config jsbsim.sweep_angles_deg={cfg['sweep_angles_deg']}",
                 "the sweep's angles have one decimal "
                 f"and lie inside jsbsim.alpha0_deg ({a['start']} to {a['stop']} deg)",
                 angle,
@@ -66,9 +66,9 @@ def check_jsbsim_at_start(cfg: dict) -> str:
 
 
 def sweep_angles(cfg: dict) -> list[float]:
-    """The angles of ``jsbsim.sweep_deg`` (deg, one decimal); ``auto``: every angle of ``jsbsim.alpha0_deg``."""
-    s = cfg["alpha0_deg"] if cfg["sweep_deg"] == "auto" else cfg["sweep_deg"]
+    """The angles of ``jsbsim.sweep_angles_deg`` (deg, one decimal); ``auto``: every angle of ``jsbsim.alpha0_deg``."""
+    s = cfg["alpha0_deg"] if cfg["sweep_angles_deg"] == "auto" else cfg["sweep_angles_deg"]
     if not s["start"] <= s["stop"]:
-        raise InputError(f"--config jsbsim.sweep_deg={s}", "start must not lie above stop")
+        raise InputError(f"--config jsbsim.sweep_angles_deg={s}", "start must not lie above stop")
     n = int(math.floor((s["stop"] - s["start"]) / s["step"] + 1e-9)) + 1
     return [round(s["start"] + k * s["step"], 1) for k in range(n)]
