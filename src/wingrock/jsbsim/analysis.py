@@ -127,14 +127,10 @@ class Study:
         return brentq(re, a_lo, a_hi, xtol=HOPF_XTOL_DEG)
 
 
-def measure_history(h: dict, window_s: float, theta0: float) -> dict:
-    """The measurements of one simulation, as the project measures its own signals
-    (:mod:`wingrock.numerics.signals`): beta and phi amplitude (half peak to peak over the last
-    ``window_s``), the beta amplitude's trend, the frequency (rad/s), the mean pitch offset from the trim;
-    whether the motion departed (|phi| > 90 deg or alpha outside 0-90 deg) and how far the surfaces (every
-    column of ``h`` that is not of :data:`RECORD`) moved."""
-    t = h["t"]
-    departed = bool(np.any(np.abs(h["phi"]) > math.pi / 2) or np.any(h["alpha"] < 0) or np.any(h["alpha"] > 1.5))
+def _cycle(t, h: dict, window_s: float, theta0: float) -> dict:
+    """The cycle measurements every simulation gets (:mod:`wingrock.numerics.signals`): beta and phi amplitude
+    (half peak to peak over the last ``window_s``), the frequency (rad/s), the mean pitch offset from
+    ``theta0``, the beta amplitude's trend."""
     trend = signals.amplitude_trend(t, h["beta"], window_s)
     try:
         freq = float(signals.dominant_frequency(t, h["beta"], window_s))
@@ -147,6 +143,17 @@ def measure_history(h: dict, window_s: float, theta0: float) -> dict:
         "theta_mean_offset_rad": float(signals.steady_mean(t, h["theta"], window_s) - theta0),
         "beta_trend": trend.kind,
         "beta_growth_rate_1_s": trend.growth_rate,
+    }
+
+
+def measure_history(h: dict, window_s: float, theta0: float) -> dict:
+    """The measurements of one JSBSim simulation, as the project measures its own signals (:func:`_cycle`);
+    whether the motion departed (|phi| > 90 deg or alpha outside 0-90 deg), where it ended, and how far the
+    surfaces (every column of ``h`` that is not of :data:`RECORD`) moved."""
+    t = h["t"]
+    departed = bool(np.any(np.abs(h["phi"]) > math.pi / 2) or np.any(h["alpha"] < 0) or np.any(h["alpha"] > 1.5))
+    return {
+        **_cycle(t, h, window_s, theta0),
         "departed": departed,
         "alpha_mean_end_deg": float(np.degrees(np.mean(h["alpha"][t >= t[-1] - window_s]))),
         "V_mean_end_fps": float(np.mean(h["V"][t >= t[-1] - window_s])),
@@ -203,50 +210,19 @@ def measure_frame(h: dict, window_s: float) -> dict:
         when = h["left_at_s"] if h["left_at_s"] is not None else h["t"][-1]
         why = h.get("left_because") or "|phi| or |theta| reaches 90 deg"
         return {"left_at_s": when, "statement": f"leaves the frame's range at t = {when:.1f} s ({why})"}
-    t = h["t"]
-    trend = signals.amplitude_trend(t, h["beta"], window_s)
-    try:
-        freq = float(signals.dominant_frequency(t, h["beta"], window_s))
-    except ValueError:
-        freq = math.nan
-    out = {
-        "left_at_s": None,
-        "beta_amplitude_rad": float(signals.steady_amplitude(t, h["beta"], window_s)),
-        "phi_amplitude_rad": float(signals.steady_amplitude(t, h["phi"], window_s)),
-        "frequency_rad_s": freq,
-        "theta_mean_offset_rad": float(signals.steady_mean(t, h["theta"], window_s)),
-        "beta_trend": trend.kind,
-        "beta_growth_rate_1_s": trend.growth_rate,
-    }
-    change = trend.growth_rate * window_s if math.isfinite(trend.growth_rate) else 0.0
-    if out["beta_amplitude_rad"] < SETTLED_RAD:
+    out = {"left_at_s": None, **_cycle(h["t"], h, window_s, 0.0)}
+    kind = outcome({**out, "departed": False, "window_s": window_s})
+    if kind == "settles":
         out["statement"] = "the oscillation decays"
-    elif abs(change) <= SUSTAINED_CHANGE:
+    elif kind == "sustained":
         out["statement"] = (
             f"sustained cycle: beta {out['beta_amplitude_rad']:.3f} rad, phi "
-            f"{out['phi_amplitude_rad']:.3f} rad at {freq:.3f} rad/s"
+            f"{out['phi_amplitude_rad']:.3f} rad at {out['frequency_rad_s']:.3f} rad/s"
         )
     else:
-        out["statement"] = (
-            f"the oscillation still {'grows' if change > 0 else 'decays'} ({change:+.0%} in the last window)"
-        )
+        change = out["beta_growth_rate_1_s"] * window_s
+        out["statement"] = f"the oscillation still {kind} ({change:+.0%} in the last window)"
     return out
-
-
-def _refusal(nf_model, alpha0_deg: float) -> str:
-    """Why the reduction engine refuses the fitted frame at alpha0 (its own words)."""
-    from wingrock.model import eom
-    from wingrock.reduction import higher_order, normal_form
-
-    field = nf_model.field(alpha0_deg)
-    J = field.jacobian()
-    idx = higher_order.LATERAL_Y_INDEX
-    try:
-        omega = higher_order.dutch_roll(np.linalg.eigvals(J[np.ix_(idx, idx)])).imag
-        normal_form.hopf_normal_form(field, order=nf_model.order, index=eom.Y.index(eom.beta), omega_guess=omega)
-    except (normal_form.ReductionError, ValueError, np.linalg.LinAlgError) as err:
-        return str(err)
-    return "no reason given"
 
 
 def frame_models(study: Study, alpha0_deg: float, reference_deg: float, sim: dict, data_file) -> tuple[dict, dict]:
@@ -275,7 +251,7 @@ def frame_models(study: Study, alpha0_deg: float, reference_deg: float, sim: dic
         "p1": None if nf is None else float(nf.p1),
         **steady,
         "statement": (
-            f"the reduction refuses: {_refusal(nf_model, alpha0_deg)}"
+            f"the reduction refuses: {nf_model.refusal}"
             if nf is None
             else f"limit cycle: beta {steady['beta_amp']:.3f} rad, phi {steady['phi_amp']:.3f} rad at "
             f"{steady['lateral_freq']:.3f} rad/s"

@@ -76,6 +76,8 @@ class AircraftNormalForm:
 
     def __init__(self, ac: Aircraft, order: int = normal_form.ORDER, model: parametric.ParametricModel | None = None):
         self.order = order
+        #: Why :meth:`normal_form` last returned None (the engine's own words), None after a reduction.
+        self.refusal: str | None = None
         self.model = model
         if model is not None:
             if model.order < order:
@@ -106,15 +108,18 @@ class AircraftNormalForm:
         )
 
     def normal_form(self, alpha0_deg: float) -> normal_form.NormalForm | None:
-        """Reduction on the Dutch-roll pair (A = beta amplitude), None where the engine refuses."""
+        """Reduction on the Dutch-roll pair (A = beta amplitude), None where the engine refuses (the reason in
+        :attr:`refusal`)."""
         field = self.field(alpha0_deg)
         J = field.jacobian()
+        self.refusal = None
         try:
             omega_dr = dutch_roll(np.linalg.eigvals(J[np.ix_(LATERAL_Y_INDEX, LATERAL_Y_INDEX)])).imag
             return normal_form.hopf_normal_form(
                 field, order=self.order, index=eom.Y.index(eom.beta), omega_guess=omega_dr
             )
-        except (normal_form.ReductionError, ValueError, np.linalg.LinAlgError):
+        except (normal_form.ReductionError, ValueError, np.linalg.LinAlgError) as err:
+            self.refusal = str(err)
             return None
 
     def steady(self, alpha0_deg: float) -> dict:
