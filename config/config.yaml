@@ -37,7 +37,7 @@ simulation:
   window_s: 40.0
   store_every: 2
   initial_attitude: stated
-# Numerical continuation (AUTO through xpplab) of the full model's limit cycles within orbit_range_deg, and
+# Numerical continuation (AUTO through xpplab) of the full model's limit cycles (and the cubic model's) within orbit_range_deg, and
 # long simulations at sweep_deg (one job per angle) to check it; "auto" places both from the onset
 # (wingrock.inputs.angles.SWEEP_FIRST_DEG, SWEEP_SPAN_DEG, ORBIT_SPAN_DEG). orbit_dsmax and timeout_s are the
 # library's defaults (wingrock.numerics.continuation.ORBIT_DSMAX, TIMEOUT_S; the tests keep them equal). The
@@ -69,7 +69,8 @@ study:
     alpha0_points: 41
     chunk_points: 6
     # Check the onset curve against AUTO's two-parameter continuation of the Hopf point (within
-    # wingrock.studies.parameter_studies.AUTO_TOLERANCE_DEG).
+    # wingrock.studies.parameter_studies.AUTO_TOLERANCE_DEG), and continue the fold of cycles born at a Bautin
+    # point with AUTO beside the normal form's.
     auto_check: true
   uncertainty:
     # Base samples of Saltelli's design on a scrambled Sobol' sequence (a power of two); with D uncertain

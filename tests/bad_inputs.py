@@ -119,6 +119,12 @@ CASES = [
         "uncertainty of C_l:p[L4]: the amount must be a positive finite number, not -10 (-10 % normal)",
     ),
     _data(
+        "zero_uncertainty",
+        "C_l:p[L4] = 10 % normal",
+        "C_l:p[L4] = 0 % normal",
+        "uncertainty of C_l:p[L4]: the amount must be a positive finite number, not 0 (0 % normal)",
+    ),
+    _data(
         "unknown_distribution",
         "C_l:p[L4] = 10 % normal",
         "C_l:p[L4] = 10 % lognormal",
@@ -369,6 +375,19 @@ CASES = [
         configfile="study:\n  uncertainty:\n    parameters:\n      Ixz: 3.25e8 normal\n",
     ),
     BadInput(
+        "config_study_uncertainty_leaves_plausible_range_below_only",
+        "{configfile}:4: config key "
+        "'study.uncertainty.parameters.V': the uncertainty of V (4 standard deviations) reaches "
+        "[0, 200], outside the plausible range 1 < V < 1000 (25 normal)",
+        configfile="study:\n  uncertainty:\n    parameters:\n      V: 25 normal\n",
+    ),
+    BadInput(
+        "config_study_samples_not_a_power_of_two",
+        "{configfile}:3: config key 'study.uncertainty.samples': must be a power of two (Saltelli's design takes "
+        "the first 2^m points of a Sobol' sequence, the balanced ones), such as 512 or 1024 (1000)",
+        configfile="study:\n  uncertainty:\n    samples: 1000\n",
+    ),
+    BadInput(
         "config_study_angle_outside_validity",
         f"{{configfile}}:2: config key 'study.limit_cycle_deg': 41.0 deg {VALIDITY}",
         configfile="study:\n  limit_cycle_deg: 41.0\n",
@@ -427,6 +446,13 @@ CASES = [
         f"{SHIPPED}, reading R1 (a scalar such as Ixx or V, or a term named <moment>:<monomial>[<id>]; "
         "did you mean V?) (Vel)",
         config=("study={uncertainty: {parameters: {Vel: 10 % normal}}}",),
+    ),
+    BadInput(
+        "cli_study_samples_not_a_power_of_two",
+        "--config study={uncertainty: {samples: 100}}: config key 'study.uncertainty.samples': must be a power of "
+        "two (Saltelli's design takes the first 2^m points of a Sobol' sequence, the balanced ones), such as 64 or "
+        "128 (100)",
+        config=("study={uncertainty: {samples: 100}}",),
     ),
     BadInput(
         "cli_readings_not_a_list",

@@ -76,7 +76,7 @@ PIPELINE_INPUTS = ("Snakefile", "workflow", "config", "data", "tests")
 #: The default aircraft's results folder, relative to a build's working directory.
 DEFAULT = "results/generic_fighter"
 #: The figures of the default build (each with its baseline in tests/baseline/).
-FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig_bifurcation", "fig_sensitivity")
+FIGURES = ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig_bifurcation", "fig_threshold", "fig_sensitivity")
 #: Everything a reader compares for the default aircraft: figures, their data, executed notebooks, the summary
 #: and the report.
 BUILD_TARGETS = [
@@ -107,7 +107,7 @@ REGIME_AIRCRAFT = {
 #: (empty tables).
 REGIME_FIGURES = {
     "supercritical_fighter": FIGURES,
-    "subcritical_fighter": ("fig5", "fig6", "fig7", "fig_bifurcation"),
+    "subcritical_fighter": ("fig5", "fig6", "fig7", "fig_bifurcation", "fig_threshold"),
     "stable_fighter": ("fig4", "fig_bifurcation"),
 }
 #: The small configuration of the study builds: the paper's aircraft, reading R1, its limit-cycle angle given (so

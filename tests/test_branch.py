@@ -82,6 +82,13 @@ def test_best_order_meets_the_accuracy_targets_on_the_builds_own_branch(pipeline
     assert set(ours) == set(case["analytic_fifth_order"])
     radius = table["convergence_radius_beta_amp"]
     assert np.all(np.isfinite(radius) & (radius > 0))
+    # well inside the radius the high orders converge on AUTO's branch: where A < A_c / 2 the fifteenth order is
+    # within 2e-5 of it and nearer than the thirteenth wherever the thirteenth is off by more than 1e-6 (its
+    # resonant corrections of orders 13 and up are what make the difference)
+    inside = table["beta_amp_continuation"] < 0.5 * radius
+    e13, e15 = (np.abs(table[f"relative_error_{k}"][inside]) for k in ("thirteenth_order", "fifteenth_order"))
+    assert inside.sum() >= 10 and np.all(e15 <= 2e-5)
+    assert np.all(e15[e13 > 1e-6] < e13[e13 > 1e-6]) and (e13 > 1e-6).sum() >= 3
     conv = th["convergence"]
     assert conv["radius_min"] == pytest.approx(radius.min()) and conv["radius_max"] == pytest.approx(radius.max())
 

@@ -32,6 +32,7 @@ def test_a_study_run_through_the_cluster_executor_equals_the_local_run(study_bui
         "map_grid.csv",
         "map.json",
         "hopf_curve.csv",
+        "fold_curve.csv",
         "samples.csv",
         "uncertainty.json",
         "model.json",

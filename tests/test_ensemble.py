@@ -2,6 +2,7 @@
 each reading's own model, the linear classes, and the consistency verdicts on a small declared ensemble."""
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
@@ -120,9 +121,22 @@ def test_summary_counts_and_influences(small):
     # every consistent member passed the linear filter, and the filter is exact for the linear criteria
     assert s["linear_consistent_members"] >= s["consistent_members"]
     assert set(s["one_at_a_time"]) == set(SMALL_IDS)
-    for k in ensemble.RESULTS:
-        shares = [v for v in s["variance_shares"][k].values() if v is not None]
-        assert all(0 <= v <= 1 + 1e-12 for v in shares)
+    assert set(s["variance_shares"]) == set(ensemble.RESULTS)
+    assert all(set(shares) == set(SMALL_IDS) for shares in s["variance_shares"].values())
+
+
+def test_variance_shares_are_the_correlation_ratios_of_unequal_groups():
+    """Six members of two ids: y = 4, 6 where A is 0 and 1, 3, 1, 3 where A is 1 (groups of two and four), B
+    alternating. Mean 3, total sum of squares 18; between A's groups 2 (5 - 3)^2 + 4 (2 - 3)^2 = 12, so eta^2 =
+    2/3; between B's (means 2 and 4, three members each) 6, so 1/3. A member without a value is left out."""
+    choices = np.array([[0, 0], [0, 1], [1, 0], [1, 1], [1, 0], [1, 1], [0, 0]])
+    ens = type("E", (), {"ids": ["A", "B"], "choices": lambda self, members: choices[members]})()
+    y = [4.0, 6.0, 1.0, 3.0, 1.0, 3.0, None]
+    rows = [{"member": m, "onset_deg": v} for m, v in enumerate(y)]
+    shares = ensemble.variance_shares(ens, rows, "onset_deg")
+    assert shares["A"] == pytest.approx(2 / 3, rel=1e-12) and shares["B"] == pytest.approx(1 / 3, rel=1e-12)
+    flat = [{"member": m, "onset_deg": 1.0} for m in range(6)]
+    assert ensemble.variance_shares(ens, flat, "onset_deg") == {"A": None, "B": None}
 
 
 def test_criteria_take_the_stated_values_and_say_what_is_missing():
@@ -145,7 +159,15 @@ def test_the_papers_named_readings_are_consistent_members():
     assert rows[0]["onset_deg"] == pytest.approx(29.2373, abs=1e-4)
     # R2 has no stable fifth-order cycle at 31 deg: reported, not dropped
     assert rows[1]["beta_amp"] is None
-    assert ens.class_of(ens.reading("R1")[None])[0] < ens.n_classes
+    # R1 lies in its own linear class, whose members share one linearisation: the class's representative has
+    # R1's Jacobian (and so its onset), at an angle either side of the onset
+    r1 = ens.reading("R1")
+    cls = ens.class_of(r1[None])
+    assert any(np.array_equal(m, r1) for m in ens.class_members(int(cls[0])))
+    P = ens.parameters(np.stack([r1, ens.class_choices(cls)[0]]))
+    for alpha0 in (25.0, 33.0):
+        J = ens.model.jacobian(math.radians(alpha0), P)
+        np.testing.assert_allclose(J[1], J[0], rtol=1e-13, atol=1e-13 * np.abs(J[0]).max())
 
 
 def test_a_members_aircraft_has_its_readings_full_model(small):
@@ -189,3 +211,37 @@ def test_a_simulated_member_is_the_pipelines_simulation_of_its_reading(small):
     assert got["status"] == sim.status
     assert got["beta_amp"] == pytest.approx(expected["beta_amp"], rel=1e-9)
     assert got["theta_mean"] == pytest.approx(expected["theta_mean"], rel=1e-9)
+
+
+@pytest.mark.parametrize("stable_deg", [None, 29.25])
+def test_the_class_scans_counts_are_those_of_every_member_evaluated_one_by_one(small, stable_deg):
+    """The summary's counts come from one scan per linear class; evaluating all 96 members one by one must give
+    the same: the members whose onset lies within the tolerance, the linearly consistent ones (that onset,
+    damped at the stable angle, undamped at the wing-rock angle) and those without an onset. With the stable
+    angle moved to 29.25 deg, above the onsets of two members within the tolerance, the stability test at the
+    stable angle decides for members the onset criterion alone would pass."""
+    _, ens, crit = small
+    crit = crit if stable_deg is None else {**crit, "stable_deg": stable_deg}
+    classes = np.arange(ens.n_classes)
+    scan = ensemble.scan_classes(ens, classes, crit)
+    scan.update({"class": classes, "size": ens.class_sizes()})
+    rows = ensemble.evaluate_members(ens, ens.choices(np.arange(ens.size)), crit)
+    s = ensemble.summarise(ens, scan, rows, "R1", ["R1", "R2"], crit)
+    within = [r for r in rows if r["onset_within"]]
+    assert s["members_with_onset_within_tolerance"] == len(within)
+    linear = [r for r in within if r["re_stable"] < 0 and r["re_wing_rock"] > 0]
+    assert s["linear_consistent_members"] == len(linear)
+    assert s["members_without_onset"] == sum(r["onset_deg"] is None for r in rows)
+    assert s["consistent_members"] == sum(r["consistent"] for r in rows)
+    if stable_deg is not None:
+        assert len(linear) < len(within)  # the stable angle removes some members the onset alone keeps
+    # the most influential id of each result is the one with the largest share and the largest one-at-a-time range
+    for k in ensemble.RESULTS:
+        shares = {i: v for i, v in s["variance_shares"][k].items() if v is not None}
+        ranges = {i: e[k]["range"] for i, e in s["one_at_a_time"].items() if e[k]["range"] is not None}
+        most = s["most_influential"][k]
+        if shares:  # ties may go either way: the id named has the largest value
+            assert shares[most["variance_share"]] == max(shares.values()) == most["share"], k
+        if ranges:
+            assert ranges[most["one_at_a_time"]] == max(ranges.values()) == most["one_at_a_time_range"], k
+            assert min(ranges.values()) < max(ranges.values())  # the ids do differ here

@@ -25,7 +25,7 @@ def paper():
 
 
 @pytest.fixture(scope="module")
-def pipeline(paper, appendix):
+def references(paper, appendix):
     """The pipeline's numbers by its own routes: Eq. 8 by Lagrange's equations for the eigenvalue onset (the
     session's shared derivation), the full model's sympy Taylor expansion for the third and fifth orders."""
     ac, _ = paper
@@ -37,10 +37,10 @@ def pipeline(paper, appendix):
     }
 
 
-def test_the_polynomial_is_the_sympy_taylor_expansion_of_the_full_model(paper, pipeline):
+def test_the_polynomial_is_the_sympy_taylor_expansion_of_the_full_model(paper, references):
     _, model = paper
     for alpha0 in (21.0, 29.0, 38.5):
-        ours, theirs = model.field(alpha0), pipeline["fifth"].field(alpha0)
+        ours, theirs = model.field(alpha0), references["fifth"].field(alpha0)
         a = {tuple(e): c for e, c in zip(ours.exponents, ours.coefficients)}
         b = {tuple(e): c for e, c in zip(theirs.exponents, theirs.coefficients)}
         scale = max(np.abs(c).max() for c in b.values())
@@ -48,24 +48,24 @@ def test_the_polynomial_is_the_sympy_taylor_expansion_of_the_full_model(paper, p
             assert np.abs(a.get(mon, 0) - b.get(mon, 0)).max() <= 1e-13 * scale, mon
 
 
-def test_nominal_numbers_are_the_pipelines_to_1e9(paper, pipeline):
+def test_nominal_numbers_are_the_pipelines_to_1e9(paper, references):
     _, model = paper
     v = parametric.evaluate(model, limit_cycle_deg=LIMIT_CYCLE_DEG)
     assert v.regime == "supercritical"
-    assert v.onset_deg == pytest.approx(pipeline["onset"], rel=1e-9)
-    assert v.p1 == pytest.approx(pipeline["third"].normal_form(pipeline["onset"]).p1, rel=1e-9)
-    steady = pipeline["fifth"].steady(LIMIT_CYCLE_DEG)
+    assert v.onset_deg == pytest.approx(references["onset"], rel=1e-9)
+    assert v.p1 == pytest.approx(references["third"].normal_form(references["onset"]).p1, rel=1e-9)
+    steady = references["fifth"].steady(LIMIT_CYCLE_DEG)
     for key in ("beta_amp", "phi_amp", "theta_mean", "lateral_freq"):
         assert getattr(v, key) == pytest.approx(steady[key], rel=1e-9), key
     # mu = 2 Re(lambda_DR), the exact theory's, at angles either side of the onset; it grows through the onset
     for alpha0 in (27.0, 31.0, 35.0):
         assert 2 * model.dutch_roll(math.radians(alpha0)).real == pytest.approx(
-            pipeline["third"].normal_form(alpha0).mu, rel=1e-9
+            references["third"].normal_form(alpha0).mu, rel=1e-9
         )
         assert parametric.reduction(model, alpha0, order=3).mu == pytest.approx(
-            pipeline["third"].normal_form(alpha0).mu, rel=1e-9
+            references["third"].normal_form(alpha0).mu, rel=1e-9
         )
-    nf = pipeline["third"].normal_form(pipeline["onset"] + 0.5)
+    nf = references["third"].normal_form(references["onset"] + 0.5)
     assert v.mu_per_deg == pytest.approx(nf.mu / 0.5, rel=0.05)
 
 
@@ -180,9 +180,9 @@ def test_amplitude_sensitivities_equal_finite_differences_to_1e4(paper, exact):
         assert d[j] == pytest.approx(_central(_beta_amp, model, j), rel=1e-4, abs=1e-9), model.names[j]
 
 
-def test_the_eq8_frequencies_are_the_lagrange_derivations(paper, pipeline):
+def test_the_eq8_frequencies_are_the_lagrange_derivations(paper, references):
     ac, model = paper
-    named = eom.named_functions(pipeline["cubic"])
+    named = eom.named_functions(references["cubic"])
     for alpha0 in (22.0, 33.0):
         w2, W2 = model.frequencies_squared(math.radians(alpha0))
         assert math.sqrt(w2) == pytest.approx(named["omega1"](math.radians(alpha0)), rel=1e-12)
@@ -230,3 +230,28 @@ def test_the_kinematic_rows_are_the_sympy_taylor_expansion_to_high_order():
         for mon, c in sp.Poly(sp.Add(*series.taylor(expr, y, order)), *y).terms():
             expected[where[mon]] = float(c)
         np.testing.assert_allclose(parametric._kinematics(order, where)[:, row], expected, rtol=1e-15, atol=0)
+
+
+def test_a_margin_inside_the_range_is_the_largest_re_lambda_and_moves_with_the_numbers():
+    """The paper's aircraft with C_l:a0^2*p[L5] at 30 %: no onset, and the Dutch roll comes nearest to
+    instability inside the validity range (near 31.6 deg), not at an end. The margin is the largest Re lambda_DR
+    of a fine scan, at its angle, and its derivative that of the scan's maximum by finite differences."""
+    model = parametric.ParametricModel.derive(aircraft.parse(PAPER), order=3)
+    P = model.nominal.copy()
+    P[model.index["C_l:a0^2*p[L5]"]] *= 0.3
+    s = parametric.sensitivities(model, P)
+    lo, hi = model.validity
+    grid = np.linspace(lo, hi, 20001)
+    real = model.dutch_roll(np.radians(grid), P).real
+    assert s["onset_deg"] is None and np.nanmax(real) < 0
+    assert lo + 1 < s["values"]["margin_deg"] < hi - 1
+    assert s["values"]["margin_deg"] == pytest.approx(grid[np.nanargmax(real)], abs=2e-3)
+    assert s["values"]["margin"] == pytest.approx(np.nanmax(real), abs=1e-9)
+
+    def margin(m, Q):
+        return float(np.nanmax(m.dutch_roll(np.radians(grid), Q).real))
+
+    shifted = type("M", (), {"dutch_roll": model.dutch_roll, "nominal": P})()
+    for name in ("C_l:p[L4]", "V"):
+        j = model.index[name]
+        assert s["margin"][j] == pytest.approx(_central(margin, shifted, j, h=1e-4), rel=2e-3), name

@@ -22,6 +22,7 @@ from builds import REGIME_AIRCRAFT as AIRCRAFT
 
 from wingrock.inputs import aircraft, angles
 from wingrock.model import eom, linear
+from wingrock.numerics import threshold
 from wingrock.paper import predict, regime
 from wingrock.reduction import higher_order as wingrock_theory
 
@@ -105,6 +106,44 @@ def test_subcritical_branch_is_unstable_and_below_the_onset(builds):
     assert cont["fold_deg"] == pytest.approx(table["alpha0_deg"][0], abs=1e-9)
 
 
+def test_subcritical_threshold_is_the_unstable_cycle_and_simulations_fall_either_side(builds):
+    """Below the subcritical onset AUTO's unstable cycle bounds the trim's basin: at each check angle a
+    sideslip disturbance CHECK_MARGIN below it returns to the trim and one above it does not, the bisected
+    gust threshold lies within that margin of it, and the best order of the theory is within 2 % of it."""
+    s = _summary(builds, "subcritical_fighter")
+    th = s["threshold"]
+    assert th["exists"] and th["hopf_deg"] == s["onset_deg"]["continuation"]
+    assert th["fold_deg"] == pytest.approx(s["theory"]["fold"]["continuation_deg"], abs=1e-9)
+    assert th["range_deg"] == [th["fold_deg"], th["hopf_deg"]] and not th["stable_cycle_beyond"]
+    assert th["checked"] and "do not settle" not in th["statement"]
+    assert [e["alpha0_deg"] for e in th["at"]] == pytest.approx(
+        [th["fold_deg"] + f * (th["hopf_deg"] - th["fold_deg"]) for f in threshold.CHECK_FRACTIONS]
+    )
+    for e in th["at"]:
+        A = e["auto_beta_amp"]
+        assert e["below"]["beta0"] == pytest.approx((1 - threshold.CHECK_MARGIN) * A)
+        assert e["above"]["beta0"] == pytest.approx((1 + threshold.CHECK_MARGIN) * A)
+        assert e["below"]["outcome"] == "trim" and e["above"]["outcome"] == "departure"
+        gust = e["gust"]
+        assert gust["below"]["outcome"] == "trim" and gust["above"]["outcome"] == "departure"
+        assert gust["above"]["beta0"] - gust["below"]["beta0"] <= threshold.GUST_RTOL * gust["above"]["beta0"]
+        assert abs(gust["beta0"] / A - 1) < threshold.CHECK_MARGIN
+        assert e[f"{wingrock_theory.BEST}_beta_amp"] == pytest.approx(A, rel=0.02)
+    table = np.genfromtxt(
+        builds["subcritical_fighter"] / "continuation" / "R1" / "threshold.csv", delimiter=",", names=True
+    )
+    assert table.dtype.names == ("alpha0_deg", "beta_amp", "stable_cycle_beta_amp", "beta_amp_fifth_order",
+                                 f"beta_amp_{wingrock_theory.BEST}")  # fmt: skip
+    a = table["alpha0_deg"]
+    assert np.all(np.diff(a) > 0) and a[0] == pytest.approx(th["fold_deg"]) and a[-1] < th["hopf_deg"]
+    assert np.all(np.diff(table["beta_amp"]) < 0)  # the threshold shrinks to zero at the onset
+    report = (builds["subcritical_fighter"] / "report" / "replication.md").read_text()
+    assert f"- reading R1: {th['statement']}" in report and "departure" in report
+    assert "No disturbance threshold" in _summary(builds, "supercritical_fighter")["threshold"]["statement"]
+    figure = np.genfromtxt(builds["subcritical_fighter"] / "figures" / "fig_threshold.csv", delimiter=",", names=True)
+    np.testing.assert_allclose(figure["threshold_beta_amp"][: a.size], table["beta_amp"], rtol=1e-11)
+
+
 @pytest.mark.parametrize("name", AIRCRAFT)
 def test_no_paper_value_and_its_figures(builds, name):
     """A file without [stated] gets no stated-results table, no 'paper'/'stated' column and none of the paper's
@@ -153,6 +192,7 @@ def test_summary_keys(builds, pipeline):
         "checks",
         "continuation",
         "theory",
+        "threshold",
     }
     for name in AIRCRAFT:
         assert set(_summary(builds, name)) == keys
@@ -203,6 +243,69 @@ def test_summary_keys(builds, pipeline):
     assert theory["fold"] is None  # supercritical
 
 
+def test_continuation_summary_keys(builds, pipeline):
+    """The keys of the continuation part for every aircraft: the full model's branch with its cycle bifurcations
+    and what its multipliers show, and the cubic model's symmetric cycle (none without an onset)."""
+    from wingrock.numerics import floquet
+
+    full = {"hopf_deg", "orbits", "range_deg", "stable_everywhere", "branch", "bifurcations", "multipliers"}
+    cubic = {"hopf_deg", "orbits", "range_deg", "bifurcations", "multipliers", "loses_stability", "asymmetric", "drift"}
+    bifurcation = {"kind", "alpha0_deg", "multiplier", "argument_deg", "orbit", "stable_before"}
+    summaries = {name: _summary(builds, name) for name in AIRCRAFT}
+    summaries["default"] = json.loads((pipeline / DEFAULT / "summary.json").read_text())
+    for name, summary in summaries.items():
+        cont = summary["continuation"]
+        assert full <= set(cont), name
+        if name == "stable_fighter":
+            assert cont["bifurcations"] == [] and cont["multipliers"] is None
+            assert set(cont["cubic"]) == {"hopf_deg", "orbits", "reason"} and cont["cubic"]["hopf_deg"] is None
+            continue
+        assert set(cont["cubic"]) == cubic, name
+        for b in cont["bifurcations"] + cont["cubic"]["bifurcations"]:
+            assert set(b) == bifurcation and b["kind"] in floquet.KINDS
+    default = summaries["default"]["continuation"]
+    assert default["bifurcations"] == [] and default["multipliers"].startswith(
+        "every nontrivial Floquet multiplier stays inside the unit circle"
+    )
+    cubic_part = default["cubic"]
+    assert cubic_part["loses_stability"] == cubic_part["bifurcations"][0]
+    assert set(cubic_part["asymmetric"]) == {
+        "pitchfork_deg",
+        "side",
+        "criticality",
+        "alpha0_deg",
+        "phi_mean",
+        "stable",
+        "unstable",
+        "largest_multiplier",
+    }
+    assert set(cubic_part["drift"]) == {
+        "alpha0_deg",
+        "floquet",
+        "simulation",
+        "relative_difference",
+        "t_stop",
+        "status",
+    }
+    assert set(cubic_part["drift"]["floquet"]) == {"alpha0_deg", "multiplier", "period", "growth_rate"}
+    assert set(cubic_part["drift"]["simulation"]) == {"growth_rate", "t_start", "t_end"}
+
+
+def test_the_fold_of_the_subcritical_branch_is_classified_a_fold(builds):
+    """A known answer: the subcritical test aircraft's unstable branch turns back at a fold of cycles (where AUTO's
+    branch reverses in alpha0, compare_branch's fold_deg, a sample of the branch); the classifier finds a real
+    multiplier through +1 there and calls it a fold, between that sample and the farther of its neighbours."""
+    cont = _summary(builds, "subcritical_fighter")["continuation"]
+    folds = [b for b in cont["bifurcations"] if b["kind"] == "fold"]
+    assert folds, cont["bifurcations"]
+    a = np.genfromtxt(builds["subcritical_fighter"] / "continuation/R1/branch.csv", delimiter=",", names=True)[
+        "alpha0_deg"
+    ]
+    turn = int(np.argmin(np.abs(a - cont["fold_deg"])))
+    reach = max(abs(a[turn - 1] - a[turn]), abs(a[turn + 1] - a[turn]))
+    assert abs(folds[0]["alpha0_deg"] - cont["fold_deg"]) <= reach
+
+
 def test_classify_several_onsets_and_no_dutch_roll():
     """The two regimes no test aircraft has, on synthetic scans: mu crossing twice, and a gap in the Dutch roll."""
     grid = np.linspace(20, 40, 21)
@@ -213,6 +316,24 @@ def test_classify_several_onsets_and_no_dutch_roll():
     found = regime.classify(grid, real, [], [], None, (20, 40))
     assert found["regime"] == "no_dutch_roll" and found["no_dutch_roll_deg"] == [[38.0, 40.0]]
     assert "38.0-40.0 deg" in found["statements"][0]
+
+
+def test_the_no_onset_statements_say_what_the_scan_shows():
+    """Three scans without a wing-rock onset: damped throughout, a Dutch roll that only regains its damping
+    (a + to - crossing at 30 deg), and an eigenvalue that crosses - to + at 30 deg where mu does not."""
+    grid = np.linspace(20, 40, 21)
+    found = regime.classify(grid, np.full(grid.size, -0.2), [], [], None, (20, 40))
+    assert found["regime"] == "no_onset" and found["onset_deg"] is None
+    assert "neither mu nor the real part" in found["statements"][0] and "stable throughout" in found["statements"][0]
+    down = [{"alpha0_deg": 30.0, "direction": "down"}]
+    found = regime.classify(grid, 30.0 - grid, down, down, None, (20, 40))
+    assert found["regime"] == "no_onset" and "only from unstable to stable" in found["statements"][0]
+    up = [{"alpha0_deg": 30.0, "direction": "up"}]
+    found = regime.classify(grid, grid - 30.0, up, [], -1.0, (20, 40))
+    (statement,) = found["statements"]
+    assert found["regime"] == "no_onset" and found["onset_deg"] is None
+    assert "neither" not in statement and "changes sign from - to + at 30.000 deg, but mu" in statement
+    assert "damped below 30.000 deg and growing above it" in statement
 
 
 def test_crossings_are_refined_roots():
@@ -335,10 +456,21 @@ def test_regime_and_theory_tables_have_their_columns(builds, pipeline):
             "theta_mean",
             "stable",
         ],
+        "continuation/R1/cubic_branch.csv": [
+            "alpha0_deg",
+            "period",
+            *(f"{s}_{k}" for k in ("amp", "mean") for s in ("beta", "phi", "theta")),
+            "stable",
+        ],
+        "continuation/R1/cubic_asymmetric.csv": ["phi_mean", "alpha0_deg", "period", "multiplier_max", "stable"],
     }
+    multipliers = ["alpha0_deg", *(f"multiplier{i}_{p}" for i in range(1, 7) for p in ("re", "im"))]
     for root in (pipeline / DEFAULT, builds["subcritical_fighter"], builds["stable_fighter"]):
         for path, header in expected.items():
             assert (root / path).read_text().splitlines()[0].split(",") == header, (root, path)
+        for path in ("continuation/R1/floquet.csv", "continuation/R1/cubic_floquet.csv"):
+            header = (root / path).read_text().splitlines()[0].split(",")
+            assert header == (["alpha0_deg"] if root == builds["stable_fighter"] else multipliers), (root, path)
     table = np.genfromtxt(pipeline / DEFAULT / "continuation/R1/orders.csv", delimiter=",", names=True)
     assert np.allclose(
         table["relative_error_fifth_order"],

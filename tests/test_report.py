@@ -205,3 +205,45 @@ def test_rows_only_for_stated_angles_that_were_simulated():
     """A stated angle with no simulated case gives no row (nothing to compare), not a verdict."""
     s = _summary({"stable_deg": 29.1, "wing_rock_deg": 29.4, "limit_cycle_deg": 31.5})
     assert report.statements(s) == []
+
+
+def test_cycle_bifurcations_section_states_each_crossing_and_the_drift():
+    """The section names every cycle bifurcation with its angle, what the cubic model's symmetric cycle turns
+    into and the simulated drift beside the multiplier's rate, from the summary's numbers."""
+    pitchfork = {"kind": "pitchfork", "alpha0_deg": 30.91, "multiplier": [1.0, 0.0], "argument_deg": 0.0}
+    summary = {
+        "continuation": {
+            "range_deg": [29.24, 36.73],
+            "bifurcations": [],
+            "multipliers": "every nontrivial Floquet multiplier stays inside the unit circle",
+            "cubic": {
+                "hopf_deg": 29.24,
+                "range_deg": [29.24, 36.55],
+                "bifurcations": [pitchfork],
+                "multipliers": "the nontrivial Floquet multipliers cross the unit circle",
+                "loses_stability": pitchfork,
+                "asymmetric": {
+                    "side": "below",
+                    "criticality": "subcritical",
+                    "alpha0_deg": [30.906, 30.9099],
+                    "phi_mean": [0.012, 0.12],
+                    "stable": False,
+                    "unstable": True,
+                    "largest_multiplier": 1.0006,
+                },
+                "drift": {
+                    "alpha0_deg": 31.0,
+                    "floquet": {"multiplier": [1.0075, 0.0], "period": 0.6176, "growth_rate": 0.01203},
+                    "simulation": {"growth_rate": 0.01218, "t_start": 40.0, "t_end": 218.0},
+                    "relative_difference": 0.0125,
+                    "status": "left_validity",
+                    "t_stop": 396.6,
+                },
+            },
+        }
+    }
+    text = "\n".join(report.cycle_bifurcations_section({"R1": summary}))
+    assert "| R1 | full | 29.24 - 36.73 | none |" in text
+    assert "| R1 | cubic (Eq. 8) | 29.24 - 36.55 | pitchfork at 30.910 deg |" in text
+    assert "loses stability at 30.910 deg (pitchfork" in text and "a subcritical pitchfork of cycles" in text
+    assert "ln|mu|/T = 0.01203 1/s" in text and "grows at 0.01218 1/s" in text and "+1.2%" in text

@@ -180,3 +180,45 @@ def test_default_cache_dir(monkeypatch, tmp_path):
     monkeypatch.delenv(codegen.CACHE_ENV)
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
     assert codegen.default_cache_dir() == tmp_path / "wingrock" / "rhs"
+
+
+def _generator_twin(*args, **kwargs):
+    """A stand-in for one of the code generator's functions, with code of its own."""
+    return ("changed", args, kwargs)
+
+
+@pytest.fixture
+def fresh_generator(monkeypatch):
+    """codegen's generator read afresh (it is cached per process) after each change, and again afterwards."""
+    codegen._generator.cache_clear()
+    yield monkeypatch
+    monkeypatch.undo()
+    codegen._generator.cache_clear()
+
+
+@pytest.mark.parametrize("part", ["_as_doubles", "_printer", "_rhs_source", "_sealed"])
+def test_cache_key_changes_when_any_part_of_the_generator_does(fresh_generator, part):
+    field = ([x, v], [v, -0.1 * x], [])
+    before = codegen.cache_key(*field)
+    fresh_generator.setattr(codegen, part, _generator_twin)
+    codegen._generator.cache_clear()
+    assert codegen.cache_key(*field) != before, part
+
+
+def test_cache_key_changes_with_the_signature_and_not_with_a_docstring(fresh_generator):
+    field = ([x, v], [v, -0.1 * x], [])
+    before = codegen.cache_key(*field)
+    fresh_generator.setattr(codegen, "SIGNATURE", codegen.SIGNATURE + " ")
+    codegen._generator.cache_clear()
+    assert codegen.cache_key(*field) != before
+
+    def documented(a):
+        """A docstring."""
+        return a + 1  # and a comment
+
+    def undocumented(a):
+        return a + 1
+
+    assert codegen._code_of(documented).replace("documented", "f") == codegen._code_of(undocumented).replace(
+        "undocumented", "f"
+    )

@@ -56,10 +56,11 @@ def write_sensitivity(folder, model, limit_cycle_deg):
 
 
 def write_map(folder, model, name, values, alpha0, auto=True):
-    """map.csv, map_grid.csv, map.json (workflow/scripts/merge_map.py) and hopf_curve.csv, here the onset
-    curve itself with the Dutch-roll frequency (``auto``; else header only, as without the AUTO check)."""
+    """map.csv, map_grid.csv, map.json (workflow/scripts/merge_map.py), hopf_curve.csv and fold_curve.csv, here
+    the onset curve itself with the Dutch-roll frequency and the normal form's fold (``auto``; else header only,
+    as without the AUTO check): AUTO's own curves are tested in test_study.py."""
     pts = parameter_studies.map_points(model, name, values, alpha0)
-    points = {k: pts[k] for k in ("value", "onset_deg", "p1", "p5", "l2")}
+    points = {k: pts[k] for k in ("value", *parameter_studies.MAP_COLUMNS)}
     on = np.flatnonzero(np.isfinite(pts["onset_deg"])) if auto else np.array([], dtype=int)
     hopf = {
         "value": pts["value"][on],
@@ -74,9 +75,15 @@ def write_map(folder, model, name, values, alpha0, auto=True):
         ),
     }
     write_table(folder / "hopf_curve.csv", hopf, exact=True)
+    folded = np.flatnonzero(np.isfinite(pts["fold_deg"])) if auto else np.array([], dtype=int)
+    fold = {"value": pts["value"][folded], "alpha0_deg": pts["fold_deg"][folded], "period": np.ones(len(folded))}
+    write_table(folder / "fold_curve.csv", fold, exact=True)
     kind = parameter_studies.criticality(points)
     summary = parameter_studies.merge_map(model, name, pts, kind)
     summary["auto_check"] = parameter_studies.auto_check(read_table(folder / "hopf_curve.csv"), model, name)
+    first = next((b["value"] for b in summary["bautin"] if b["fold_of_cycles"]), None)
+    summary["fold_check"] = parameter_studies.fold_check(read_table(folder / "fold_curve.csv"), model, name, first)
+    summary["bistable"] = parameter_studies.bistable_band({**points, "kind": kind}, fold, name)
     summary["alpha0_deg"] = [float(alpha0[0]), float(alpha0[-1])]
     write_table(folder / "map.csv", {**points, "kind": kind})
     write_table(
@@ -105,7 +112,13 @@ def write_uncertainty(folder, model, uncertainty, samples, seed, limit_cycle_deg
     )
     joined = parameter_studies.join_samples(design, [read_table(folder / "chunk_0.csv")], list(uncertainty))
     summary = parameter_studies.analyse_samples(
-        list(uncertainty), uncertainty, parameter_studies.sample_rows(joined), samples, seed, limit_cycle_deg
+        list(uncertainty),
+        uncertainty,
+        parameter_studies.sample_rows(joined),
+        samples,
+        seed,
+        limit_cycle_deg,
+        model.validity,
     )
     write_table(folder / "samples.csv", joined, exact=True)
     write_json(summary, folder / "uncertainty.json")
@@ -150,6 +163,7 @@ def notebook_parameters(name, folder, out):
             "map_csv": folder / "map.csv",
             "map_grid_csv": folder / "map_grid.csv",
             "hopf_curve_csv": folder / "hopf_curve.csv",
+            "fold_curve_csv": folder / "fold_curve.csv",
             "map_json": folder / "map.json",
         },
         "fig_uncertainty": {"samples_csv": folder / "samples.csv", "uncertainty_json": folder / "uncertainty.json"},
@@ -261,6 +275,18 @@ def test_map_table_holds_the_curve_the_auto_points_and_the_bautin_point(inputs, 
     assert b["p5"] < 0 and b["fold_of_cycles"]
     assert table["bautin_value"][0] == b["value"] and table["bautin_p5"][0] == b["p5"]
     assert np.isnan(table["bautin_value"][1:]).all()
+    # the folds: below the subcritical onsets only, drawn as written, the band's width onset - fold > 0
+    folds = read_table(folder / "fold_curve.csv")
+    sub = curve["kind"] == "subcritical"
+    assert np.isfinite(curve["fold_deg"][sub]).all() and np.isnan(curve["fold_deg"][~sub]).all()
+    np.testing.assert_array_equal(table["fold_deg"][:n], curve["fold_deg"])
+    np.testing.assert_allclose(table["fold_auto_value"][: len(folds["value"])], folds["value"], rtol=1e-11)
+    width = table["band_nf_width_deg"][:n]
+    np.testing.assert_allclose(width[sub], (curve["onset_deg"] - curve["fold_deg"])[sub], rtol=1e-11)
+    assert (width[sub] > 0).all()
+    band = summary["bistable"]
+    assert band["range"] == [float(curve["value"][sub].min()), float(curve["value"][sub].max())]
+    assert band["max_width_deg"] == pytest.approx(float(np.nanmax(width)), rel=1e-9)  # map.json: 10 digits
 
 
 def test_uncertainty_table_holds_histograms_quantiles_and_indices(inputs, executed):
@@ -275,8 +301,9 @@ def test_uncertainty_table_holds_histograms_quantiles_and_indices(inputs, execut
     assert np.nansum(table["beta_amp_count"]) == np.isfinite(samples["beta_amp"][A]).sum()
     q = summary["quantiles"]["onset_deg"]
     np.testing.assert_allclose(table["onset_deg_quantile"][:3], [q["q05"], q["q50"], q["q95"]], rtol=1e-11)
-    assert summary["sobol"]["onset_deg"]["S1"] is not None
-    for key in ("onset_deg", "beta_amp"):  # the indices where there are enough complete blocks, else nan
+    assert summary["sobol"]["onset_censored_deg"]["S1"] is not None
+    assert [key for key, _, _ in figures.SOBOL_BARS] == list(parameter_studies.SOBOL_OUTPUTS)
+    for key in parameter_studies.SOBOL_OUTPUTS:  # the indices where every variant has a value, else nan
         indices = summary["sobol"][key]
         for column in ("S1", "ST", "S1_se", "ST_se"):
             got = table[f"{column}_{key}" if "_se" not in column else f"{column[:2]}_{key}_se"][: len(names)]
@@ -318,7 +345,8 @@ def test_map_draws_without_auto_curve_or_cycles(inputs, tmp_path):
     assert any("no stable fifth-order cycle" in t for t in _texts(fig))
     labels = fig.legends[0].get_texts()
     assert any("no continued Hopf curve" in t.get_text() for t in labels)
-    assert fig.axes[0].get_ylim() == (20.0, 40.0) and len(fig.axes) == 1  # no colour bar
+    assert fig.axes[0].get_ylim() == (20.0, 40.0) and len(fig.axes) == 2  # the map and the band, no colour bar
+    assert any("no fold of cycles on the map" in t for t in _texts(fig))
     _save(fig, out, tmp_path / "no_cycles")
     np.testing.assert_array_equal(out["onset_deg"], curve["onset_deg"])
     assert len(out["auto_value"]) == 0 and len(out["bautin_value"]) == 0
@@ -336,9 +364,9 @@ def test_uncertainty_with_nulls_draws_notes(inputs, tmp_path):
     fig, out = figures.fig_uncertainty(samples, summary)
     texts = _texts(fig)
     assert any("no onset in" in t for t in texts) and any("no limit-cycle angle" in t for t in texts)
-    assert any("onset: no indices" in t for t in texts)
+    assert any("censored onset: no indices" in t for t in texts)
     _save(fig, out, tmp_path / "nulls")
-    assert len(out["onset_deg_count"]) == 0 and np.isnan(out["S1_onset_deg"]).all()
+    assert len(out["onset_deg_count"]) == 0 and np.isnan(out["S1_onset_censored_deg"]).all()
     # no uncertain number at all (no [uncertainty] section): a samples.csv without rows, no indices
     none = parameter_studies.Uncertainty({})
     model = inputs["model"]

@@ -54,12 +54,24 @@ def test_sensitivity_files_have_their_columns_and_one_row_per_number(files, repo
 
 
 def test_map_files_have_their_columns_and_the_configured_points(files):
-    assert _header(files["root"] / "map.csv") == ["value", "onset_deg", "p1", "p5", "l2", "kind"]
+    assert _header(files["root"] / "map.csv") == ["value", "onset_deg", "p1", "p5", "l2", "fold_deg", "kind"]
     assert _header(files["root"] / "map_grid.csv") == ["value", "alpha0_deg", "beta_amp"]
     assert _header(files["root"] / "hopf_curve.csv") == ["value", "alpha0_deg", "frequency"]
+    # the paper's aircraft has no Bautin point on its map: no fold of cycles to continue, no bistable band
+    assert (files["root"] / "fold_curve.csv").read_text() == "value,alpha0_deg,period\n"
     assert len(files["map_csv"]["value"]) == 5 and len(files["map_grid_csv"]["value"]) == 5 * 4
     m = json.loads((files["root"] / "map.json").read_text())
-    assert set(m) == {"parameter", "nominal", "range", "stretches", "bautin", "auto_check", "alpha0_deg"}
+    assert set(m) == {
+        "parameter", "nominal", "range", "stretches", "bautin", "auto_check", "alpha0_deg", "fold_check", "bistable"
+    }  # fmt: skip
+    assert m["bautin"] == [] and m["bistable"] is None
+    assert m["fold_check"] == {
+        "points": 0,
+        "order": parameter_studies.FOLD_ORDER,
+        "rows": [],
+        "max_abs_difference_deg": None,
+    }
+    assert np.isnan(files["map_csv"]["fold_deg"]).all()
     assert set(m["auto_check"]) == {
         "points",
         "outside_validity",
@@ -98,20 +110,32 @@ def test_sample_files_have_their_columns_and_the_whole_design(files):
         "quantiles",
         "regime_probability",
         "causes",
+        "censored_onset",
         "sobol",
     }
     assert sorted(e["name"] for e in u["uncertain"]) == sorted(UNCERTAIN)
     for key in ("onset_deg", "beta_amp"):
         assert set(u["quantiles"][key]) == {"q05", "q50", "q95", "q05_se", "q50_se", "q95_se", "mean", "count"}
-        assert set(u["sobol"][key]) == {"S1", "ST", "S1_se", "ST_se", "blocks", "dropped_blocks"}
+    for key in parameter_studies.SOBOL_OUTPUTS:
+        assert set(u["sobol"][key]) == {"S1", "ST", "S1_se", "ST_se", "S1_sum", "S1_sum_se", "blocks", "missing"}
+        assert u["sobol"][key]["blocks"] == 16  # every block, none selected away
     assert sum(p["p"] for p in u["regime_probability"].values()) == pytest.approx(1)
+    # the censored onset: the onset where there is one, an end of the validity range where not, counted
+    has = np.isfinite(s["onset_deg"])
+    np.testing.assert_array_equal(s["onset_censored_deg"][has], s["onset_deg"][has])
+    c = u["censored_onset"]
+    assert set(s["onset_censored_deg"][~has]) <= set(c["validity_deg"]) and np.isfinite(s["onset_censored_deg"]).all()
+    assert c["at_alpha0_min"] + c["at_alpha0_max"] == (~has).sum()
     onset = s["onset_deg"][s["matrix"] == "A"]
     assert u["quantiles"]["onset_deg"]["q50"] == pytest.approx(np.quantile(onset[np.isfinite(onset)], 0.5), rel=1e-11)
 
 
 def test_the_stored_model_is_the_derived_one(files, repo_root):
     stored = parametric.ParametricModel(files["model"])
-    fresh = parametric.ParametricModel.derive(aircraft.parse(repo_root / "data" / "generic_fighter.txt"))
+    # to the order of the map's fold of cycles (the other studies truncate it to the fifth)
+    order = max(parametric.ORDER, parameter_studies.FOLD_ORDER)
+    fresh = parametric.ParametricModel.derive(aircraft.parse(repo_root / "data" / "generic_fighter.txt"), order)
+    assert stored.order == order
     assert stored.names == fresh.names
     np.testing.assert_array_equal(stored.coefficients(0.5), fresh.coefficients(0.5))
 
@@ -143,6 +167,11 @@ def test_the_study_report_states_what_the_files_hold(files):
     assert [float(x) for x in re.findall(r"(\d+\.\d{4}) \+-", onset_row)] == pytest.approx(
         [q["q05"], q["q50"], q["q95"]], abs=5e-5
     )
+    for key in parameter_studies.SOBOL_OUTPUTS:  # the sum of the first-order indices, over every block
+        s = u["sobol"][key]
+        assert f"over all 16 blocks; the first-order indices add up to {s['S1_sum']:.3f} +- " in report
+    c = u["censored_onset"]
+    assert f"no onset below it: {c['at_alpha0_max']} of {u['evaluations']} evaluations" in report
     check = json.loads((files["root"] / "map.json").read_text())["auto_check"]
     assert f"{check['points']} points" in report and "within 0.01 deg" in report
 

@@ -181,3 +181,40 @@ def test_branch_legs_count_the_turns():
         2,
     ]
     assert higher_order.branch_legs([29.2, 30.0, 31.0]).tolist() == [0, 0, 0]
+
+
+def test_the_root_test_starts_past_the_low_order_physics():
+    """A series whose first two coefficients carry no growth (p1 = -2 and a nearly vanishing p5, as on the
+    paper's aircraft) and grow geometrically from u^3 on, p_k = 5 / 0.3^k: the radius in u is 0.3 exactly when
+    the fit starts at CONVERGENCE_FIRST_TERM = 3, and is not when the first terms enter it."""
+    radial = [-2.0, 1e-3, *(5.0 * 0.3**-k for k in range(3, 9))]
+    assert higher_order.CONVERGENCE_FIRST_TERM == 3
+    assert higher_order.convergence_radius(radial) == pytest.approx(math.sqrt(0.3), rel=1e-9)
+    assert higher_order.convergence_radius(radial, first=1) != pytest.approx(math.sqrt(0.3), rel=1e-2)
+
+
+def test_the_pade_resummation_of_an_exactly_rational_amplitude_equation_has_its_cycles():
+    """F(u) = N(u) / D(u) with N of degree 4 and D of degree 3 (positive on u > 0): the Pade approximant
+    [4/3] of the fifteenth order's eight coefficients (orders.pade_degrees(15)) is F itself, so its cycles are
+    the roots of N below the onset, u1 = 0.04 (unstable) and u2 = 0.09 (stable), where the truncated series
+    misses the stable one."""
+    from wingrock.reduction import normal_form
+    from wingrock.reduction.orders import pade_degrees
+
+    assert pade_degrees(15) == (4, 3) and pade_degrees(5) == (1, 1) and pade_degrees(3) == (1, 0)
+    mu, u1, u2 = -0.02, 0.04, 0.09
+    N = np.polynomial.Polynomial.fromroots([u1, u2, -1.0, -2.0])
+    N = N * (mu / 2 / N(0))
+    D = np.polynomial.Polynomial.fromroots([-0.5, -1.5, -3.0])
+    D = D / D(0)
+    # Taylor coefficients of N / D to u^7: D c = N term by term
+    n, d = np.pad(N.coef, (0, 8)), np.pad(D.coef, (0, 8))
+    c = np.zeros(8)
+    for k in range(8):
+        c[k] = n[k] - sum(d[j] * c[k - j] for j in range(1, k + 1))
+    assert c[1] > 0  # p1 > 0: a subcritical onset
+    nf = normal_form.NormalForm(15, complex(mu / 2, 3.0), tuple(complex(x) for x in c[1:]), 1.0, 0, np.zeros((2, 1)))
+    (A1, s1), (A2, s2) = higher_order.pade_cycles(nf)
+    assert (A1, A2) == pytest.approx((math.sqrt(u1), math.sqrt(u2)), rel=1e-8) and not s1 and s2
+    truncated = higher_order.cycles(nf)  # the series to u^7 misses the stable cycle by some 1e-5
+    assert len(truncated) == 2 and abs(truncated[1][0] / math.sqrt(u2) - 1) > 1e-6

@@ -99,6 +99,17 @@ FIGURE_NOTEBOOKS = {
             "comparison_json": f"{CONTINUATION}/comparison.json",
             "orders_csv": f"{CONTINUATION}/orders.csv",
             "parameters_csv": f"{ANALYSIS}/parameters.csv",
+            "cubic_branch_csv": f"{CONTINUATION}/cubic_branch.csv",
+            "continuation_json": f"{CONTINUATION}/summary.json",
+            "cubic_json": f"{CONTINUATION}/cubic_summary.json",
+        }
+    },
+    "fig_threshold": {
+        "inputs": {
+            "threshold_csv": f"{CONTINUATION}/threshold.csv",
+            "threshold_json": f"{CONTINUATION}/threshold.json",
+            "branch_csv": f"{CONTINUATION}/branch.csv",
+            "parameters_csv": f"{ANALYSIS}/parameters.csv",
         }
     },
 }
@@ -112,6 +123,7 @@ STUDY_FIGURES = {
             "map_csv": f"{STUDY}/map.csv",
             "map_grid_csv": f"{STUDY}/map_grid.csv",
             "hopf_curve_csv": f"{STUDY}/hopf_curve.csv",
+            "fold_curve_csv": f"{STUDY}/fold_curve.csv",
             "map_json": f"{STUDY}/map.json",
         }
     },

@@ -1,6 +1,7 @@
 # Parameter studies on the parametric model of the selected reading (target `study`): the sensitivities of the
 # onset, of p1 and of the fifth-order amplitude to every number of the data file; the stability map over alpha0
-# and one number P, checked against AUTO's two-parameter continuation of the Hopf point; the uncertainty study.
+# and one number P, checked against AUTO's two-parameter continuation of the Hopf point and of the fold of cycles
+# born at a Bautin point; the uncertainty study.
 # The map and the samples run in chunks, one job each, so that an executor plugin spreads them over a cluster.
 
 
@@ -76,12 +77,33 @@ rule continue_hopf_curve:
         "../scripts/continue_hopf_curve.py"
 
 
+rule continue_fold_curve:
+    """AUTO's two-parameter continuation of the fold of cycles born at a Bautin point, in (alpha0, P)."""
+    input:
+        code=source_files("workflow/scripts/continue_fold_curve.py"),
+        aircraft=f"{RES}/aircraft/{R}.json",
+        model=rules.derive_model.output.json,
+        sensitivity=rules.analyse_sensitivity.output.json,
+    output:
+        csv=f"{STUDY}/fold_curve.csv",
+    log:
+        f"{RES}/logs/continue_fold_curve.log",
+    benchmark:
+        f"{RES}/benchmarks/continue_fold_curve.tsv"
+    params:
+        map=config["study"]["map"],
+        timeout=config["continuation"]["timeout_s"],
+    script:
+        "../scripts/continue_fold_curve.py"
+
+
 rule merge_map:
     input:
         code=source_files("workflow/scripts/merge_map.py"),
         model=rules.derive_model.output.json,
         chunks=expand(f"{STUDY}/map/chunk_{{chunk}}.json", chunk=range(MAP_CHUNKS)),
         hopf_curve=rules.continue_hopf_curve.output.csv,
+        fold_curve=rules.continue_fold_curve.output.csv,
         sensitivity=rules.analyse_sensitivity.output.json,
     output:
         csv=f"{STUDY}/map.csv",

@@ -9,8 +9,10 @@ rule merge_summary:
             f"{RES}/analysis/{w.reading}/summary.json",
             *simulations(w.reading, "cases_deg"),
             f"{RES}/continuation/{w.reading}/summary.json",
+            f"{RES}/continuation/{w.reading}/cubic_summary.json",
             f"{RES}/continuation/{w.reading}/comparison.json",
             f"{RES}/continuation/{w.reading}/theory.json",
+            f"{RES}/continuation/{w.reading}/threshold.json",
         ],
         code=source_files("workflow/scripts/merge_summary.py"),
     output:

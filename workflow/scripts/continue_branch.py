@@ -4,11 +4,9 @@ Without an onset there is no branch to follow: the files are written empty (head
 says so. A subcritical branch (p1 > 0) is the unstable one, followed below the onset.
 """
 
-import numpy as np
-
 from wingrock.inputs import aircraft
 from wingrock.model import eom
-from wingrock.numerics import continuation
+from wingrock.numerics import continuation, floquet
 from wingrock.outputs.files import read_json, write_json, write_table
 from wingrock.pipeline import log, run_step
 
@@ -32,6 +30,8 @@ def main(sm):
                     "range_deg": None,
                     "stable_everywhere": None,
                     "branch": "none",
+                    "bifurcations": [],
+                    "multipliers": None,
                 },
             },
             sm.output.summary,
@@ -58,12 +58,10 @@ def main(sm):
         kind,
     )
     write_table(sm.output.csv, result.columns(amplitudes=AMPLITUDES, means=MEANS), exact=True)
-    # Floquet multipliers of every orbit, sorted by modulus (one is the trivial multiplier 1)
-    mult = np.array([sorted(m, key=abs, reverse=True) for m in result.multipliers])
-    columns = {"alpha0_deg": result.alpha0_deg}
-    for i in range(mult.shape[1]):
-        columns[f"multiplier{i + 1}_re"], columns[f"multiplier{i + 1}_im"] = mult[:, i].real, mult[:, i].imag
-    write_table(sm.output.floquet, columns)
+    write_table(sm.output.floquet, floquet.multiplier_columns(result.alpha0_deg, result.multipliers))
+    symmetric = floquet.symmetric_orbits(result.mean, result.amplitude)
+    found = floquet.classify(result.alpha0_deg, result.multipliers, point_type=result.point_type, symmetric=symmetric)
+    log.info("cycle bifurcations: %s", found)
     write_json(
         {
             "onset_deg": {"continuation": hopf},
@@ -73,6 +71,8 @@ def main(sm):
                 "range_deg": [float(result.alpha0_deg.min()), float(result.alpha0_deg.max())],
                 "stable_everywhere": bool(result.stable.all()),
                 "branch": kind,
+                "bifurcations": [b.to_dict() for b in found],
+                "multipliers": floquet.stability_statement(result.alpha0_deg, result.multipliers, found),
             },
         },
         sm.output.summary,

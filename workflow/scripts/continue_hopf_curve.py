@@ -14,8 +14,7 @@ from wingrock.studies import parameter_studies
 def main(sm):
     config = sm.params.map
     model = parametric.ParametricModel(read_json(sm.input.model))
-    name = parameter_studies.map_parameter(config["parameter"], read_json(sm.input.sensitivity))
-    values = parameter_studies.map_values(model, name, config["half_width"], config["points"])
+    name, values = parameter_studies.map_axis(model, config, read_json(sm.input.sensitivity))
     columns = {"value": [], "alpha0_deg": [], "frequency": []}
     onset = parameter_studies.first_onset(model)
     if config["auto_check"] and onset is not None:

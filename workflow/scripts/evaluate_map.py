@@ -12,8 +12,7 @@ from wingrock.studies import parameter_studies
 def main(sm):
     model = parametric.ParametricModel(read_json(sm.input.model))
     config = sm.params.map
-    name = parameter_studies.map_parameter(config["parameter"], read_json(sm.input.sensitivity))
-    values = parameter_studies.map_values(model, name, config["half_width"], config["points"])
+    name, values = parameter_studies.map_axis(model, config, read_json(sm.input.sensitivity))
     mine = chunk(len(values), config["chunk_points"], int(sm.wildcards.chunk))
     alpha0 = np.linspace(*model.validity, config["alpha0_points"])
     log.info(

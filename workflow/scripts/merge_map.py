@@ -1,5 +1,6 @@
 """Rule merge_map: the chunks of the stability map joined (map.csv: the onset curve; map_grid.csv: the
-fifth-order beta amplitude over (P, alpha0)), the Bautin points and the check against AUTO (map.json)."""
+fifth-order beta amplitude over (P, alpha0)), the Bautin points, the bistable band below a subcritical onset and the
+checks of the onset curve and of the fold of cycles against AUTO (map.json)."""
 
 import numpy as np
 
@@ -16,12 +17,16 @@ def main(sm):
     alpha0 = np.array(chunks[0]["alpha0_deg"])
     points = {
         k: np.concatenate([np.array(c[k], dtype=float) for c in chunks])
-        for k in ("value", "onset_deg", "p1", "p5", "l2")
+        for k in ("value", *parameter_studies.MAP_COLUMNS)
     }
     amp = np.concatenate([np.array(c["beta_amp"], dtype=float).reshape(-1, len(alpha0)) for c in chunks])
     kind = parameter_studies.criticality(points)
     summary = parameter_studies.merge_map(model, name, {**points, "beta_amp": amp}, kind)
     summary["auto_check"] = parameter_studies.auto_check(read_table(sm.input.hopf_curve), model, name)
+    fold_curve = read_table(sm.input.fold_curve)
+    first = next((b["value"] for b in summary["bautin"] if b["fold_of_cycles"]), None)
+    summary["fold_check"] = parameter_studies.fold_check(fold_curve, model, name, first)
+    summary["bistable"] = parameter_studies.bistable_band({**points, "kind": kind}, fold_curve, name)
     summary["alpha0_deg"] = [float(alpha0[0]), float(alpha0[-1])]
     write_table(sm.output.csv, {**points, "kind": kind})
     write_table(
@@ -34,11 +39,13 @@ def main(sm):
     )
     write_json(summary, sm.output.json)
     log.info(
-        "map over %s: stretches %s, Bautin points %s, AUTO check %s",
+        "map over %s: stretches %s, Bautin points %s, AUTO check %s, fold check %s, bistable %s",
         name,
         summary["stretches"],
         summary["bautin"],
         summary["auto_check"],
+        summary["fold_check"]["max_abs_difference_deg"],
+        summary["bistable"],
     )
 
 

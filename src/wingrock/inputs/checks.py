@@ -159,10 +159,20 @@ def _unknown_number(name, ac):
 
 
 def _check_study(config, sources, ac):
-    """The map's number and its range, and every declared uncertainty (data file and configuration): a known
-    number, a positive amount, and values that stay in the number's plausible range (a normal's nominal +-
-    UNCERTAINTY_SIGMAS standard deviations, a uniform's whole interval)."""
+    """The samples of the uncertainty study (a power of two: the first 2^m points of a Sobol' sequence are
+    balanced, Saltelli's design takes them), the map's number and its range, and every declared uncertainty
+    (data file and configuration): a known number, a positive amount, and values that stay in the number's
+    plausible range (a normal's nominal +- UNCERTAINTY_SIGMAS standard deviations, a uniform's whole
+    interval)."""
     study = config["study"]
+    samples = study["uncertainty"]["samples"]
+    if samples & (samples - 1):
+        raise sources.error(
+            ["study", "uncertainty", "samples"],
+            "must be a power of two (Saltelli's design takes the first 2^m points of a Sobol' sequence, the "
+            f"balanced ones), such as {1 << (samples.bit_length() - 1)} or {1 << samples.bit_length()}",
+            samples,
+        )
     numbers = ac.numbers()
     name = study["map"]["parameter"]
     if name != "auto":

@@ -45,7 +45,7 @@ import math
 import multiprocessing
 import tempfile
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -58,6 +58,8 @@ __all__ = [
     "MAX_LINE",
     "TIMEOUT_S",
     "ORBIT_DSMAX",
+    "FOLD_TOLERANCES",
+    "FOLD_ORBIT_NMAX",
     "PARAMETER_NAME",
     "ContinuationError",
     "NoHopfError",
@@ -66,11 +68,14 @@ __all__ = [
     "HopfPoint",
     "ContinuationResult",
     "HopfCurve",
+    "FoldCurve",
     "branch_columns",
     "parameter_names",
     "xpp_ode_text",
     "hopf_continuation",
     "hopf_curve",
+    "fold_curve",
+    "truncated",
 ]
 
 #: Longest line written to an .ode file (XPPAUT truncates at ~1024 silently).
@@ -80,6 +85,12 @@ MAX_LINE = 250
 #: config/config.yaml (timeout_s, orbit_dsmax) refer to and pass.
 TIMEOUT_S = 600.0
 ORBIT_DSMAX = 0.05
+#: AUTO's tolerances on a curve of folds of cycles (:func:`fold_curve`): with the tighter ones of the other runs
+#: the step along the curve collapses after a few steps (seen on the Bautin test aircraft), with these it
+#: follows the curve; the points stay AUTO's solutions of the fold's extended system.
+FOLD_TOLERANCES = {"epsl": 1e-7, "epsu": 1e-7, "epss": 1e-5}
+#: The most steps along the orbit branch of :func:`fold_curve` before its first fold.
+FOLD_ORBIT_NMAX = 300
 #: Names used inside the .ode file: states x1..xn, parameter p0, intermediates w1...
 PARAMETER_NAME = "p0"
 
@@ -331,6 +342,33 @@ class HopfCurve:
         return 2 * np.pi / self.period
 
 
+@dataclass
+class FoldCurve:
+    """The folds of cycles in the plane of alpha0 and a second parameter: where the unstable cycle born at a
+    subcritical Hopf point meets the large stable one (AUTO's limit points of cycles, LP).
+
+    One entry per point computed by AUTO, sorted by the second parameter: the first fold on the orbit branch of
+    the Hopf point ``hopf`` at ``second_value`` (at ``fold_alpha0_deg``) and AUTO's two-parameter continuation
+    of it both ways.
+    """
+
+    parameter: str  #: name of the second parameter
+    second_value: float  #: where the fold was found in alpha0
+    hopf: HopfPoint  #: the Hopf point whose orbit branch has the fold there
+    fold_alpha0_deg: float  #: the fold at ``second_value``
+    states: tuple[str, ...]
+    second: np.ndarray  #: the second parameter
+    alpha0_deg: np.ndarray
+    alpha0: np.ndarray  #: radians
+    period: np.ndarray  #: the period of the cycle at the fold
+    point_type: np.ndarray  #: AUTO's label type ("" for regular points, "EP")
+
+    @property
+    def frequency(self) -> np.ndarray:
+        """2 pi / period of the cycle at each fold (rad per unit time)."""
+        return 2 * np.pi / self.period
+
+
 def branch_columns(amplitudes, means) -> list[str]:
     """Column names of a branch table: ``alpha0_deg, period, <s>_amp..., <s>_mean..., stable``."""
     return ["alpha0_deg", "period", *(f"{s}_amp" for s in amplitudes), *(f"{s}_mean" for s in means), "stable"]
@@ -418,35 +456,64 @@ def _auto_job(ode_path: str, job: dict) -> dict:
         model.close()
 
 
+def _both_ways(model, start, job: dict, what: str) -> list[list[dict]]:
+    """AUTO's two-parameter continuation in (p1, p0) from the labelled point ``start``, both ways, as plain
+    data (one list of points per direction)."""
+    second = parameter_names(2)[1]
+    runs = []
+    for ds in (job["ds"], -job["ds"]):
+        # p1 is AUTO's main parameter (ICP(1)): parmin/parmax bound it; p0 is the second (ICP(2)).
+        curve = model.auto.continue_from(
+            start, "two-parameter", parameter=second, second=PARAMETER_NAME, **{**job["curve"], "ds": ds}
+        )
+        if not all(p.two_parameter for p in curve):
+            raise ContinuationError(f"AUTO did not run a two-parameter continuation from the {what}")
+        runs.append(
+            [
+                {
+                    "second": p.parameters[second],
+                    "alpha0": p.parameters[PARAMETER_NAME],
+                    "period": p.period,
+                    "type": p.type,
+                    "label": p.label,
+                    "state": [p.u0[v] for v in model.variables],
+                }
+                for p in curve
+            ]
+        )
+    return runs
+
+
 def _curve_job(ode_path: str, job: dict) -> dict:
     """Load the model, check it, find the Hopf point in p0, continue it in (p1, p0) both ways."""
     model = _open_checked(ode_path, job)
     try:
-        auto = model.auto
         steady, hb = _steady_and_hopf(model, job)
-        second = parameter_names(2)[1]
-        out = {"steady": steady, "hopf_label": hb.label, "runs": []}
-        for ds in (job["ds"], -job["ds"]):
-            # p1 is AUTO's main parameter (ICP(1)): parmin/parmax bound it; p0 is the second (ICP(2)).
-            curve = auto.continue_from(
-                hb, "two-parameter", parameter=second, second=PARAMETER_NAME, **{**job["curve"], "ds": ds}
+        return {"steady": steady, "hopf_label": hb.label, "runs": _both_ways(model, hb, job, "Hopf point")}
+    finally:
+        model.close()
+
+
+def _fold_job(ode_path: str, job: dict) -> dict:
+    """Load the model, check it, find the Hopf point in p0, follow its orbits to their first fold (LP) and
+    continue that fold in (p1, p0) both ways."""
+    model = _open_checked(ode_path, job)
+    try:
+        steady, hb = _steady_and_hopf(model, job)
+        orbits = model.auto.continue_from(hb, "periodic", **job["periodic"])
+        folds = [p for p in orbits.points[1:] if p.type == "LP"]
+        if not folds:
+            far = max(orbits.points, key=lambda p: abs(p.value - hb.value)).value
+            raise ContinuationError(
+                f"no fold of cycles on the orbit branch of the Hopf point at {math.degrees(hb.value):.6g} deg "
+                f"(followed to {math.degrees(far):.6g} deg)"
             )
-            if not all(p.two_parameter for p in curve):
-                raise ContinuationError("AUTO did not run a two-parameter continuation from the Hopf point")
-            out["runs"].append(
-                [
-                    {
-                        "second": p.parameters[second],
-                        "alpha0": p.parameters[PARAMETER_NAME],
-                        "period": p.period,
-                        "type": p.type,
-                        "label": p.label,
-                        "state": [p.u0[v] for v in model.variables],
-                    }
-                    for p in curve
-                ]
-            )
-        return out
+        return {
+            "steady": steady,
+            "hopf_label": hb.label,
+            "fold": {"alpha0": folds[0].value, "period": folds[0].period},
+            "runs": _both_ways(model, folds[0], job, "fold of cycles"),
+        }
     finally:
         model.close()
 
@@ -683,6 +750,16 @@ def _assemble(raw, names, orbit_range) -> ContinuationResult:
     )
 
 
+def truncated(result: ContinuationResult, n: int) -> ContinuationResult:
+    """``result`` with only its first ``n`` orbits (the equilibria and Hopf points unchanged)."""
+    keep = slice(0, n)
+    return replace(
+        result,
+        **{k: getattr(result, k)[keep] for k in ("alpha0_deg", "period", "stable", "point_type", "multipliers")},
+        **{k: {s: v[keep] for s, v in getattr(result, k).items()} for k in ("amplitude", "mean", "minimum", "maximum")},
+    )
+
+
 def hopf_curve(
     states,
     rhs,
@@ -720,6 +797,84 @@ def hopf_curve(
     :class:`AutoTimeoutError`, :class:`ModelFileError` or :class:`ContinuationError` when AUTO fails;
     warns (RuntimeWarning) where a direction stops short of ``second_range`` or fails to converge.
     """
+    text, job, names, sv, srange = _curve_setup(
+        states, rhs, parameter, second, alpha_range_deg, second_value, second_range,
+        names=names, equilibrium=equilibrium, hopf=hopf, nmax=nmax, ds=ds, dsmax=dsmax, settings=settings,
+        max_line=max_line,
+    )  # fmt: skip
+    raw = _run_auto_in(workdir, text, job, timeout, target=_curve_job)
+    return HopfCurve(**_assemble_curve(raw, names, str(second), sv, srange, "Hopf"))
+
+
+def fold_curve(
+    states,
+    rhs,
+    parameter,
+    second,
+    alpha_range_deg,
+    second_value: float,
+    second_range,
+    *,
+    names=None,
+    equilibrium=None,
+    hopf: int = 0,
+    nmax: int = 200,
+    ds: float | None = None,
+    dsmax: float | None = None,
+    ntst: int = 20,
+    orbit_nmax: int = FOLD_ORBIT_NMAX,
+    orbit_dsmax: float = ORBIT_DSMAX,
+    settings: dict | None = None,
+    workdir=None,
+    timeout: float | None = TIMEOUT_S,
+    max_line: int = MAX_LINE,
+) -> FoldCurve:
+    """Two-parameter continuation of a fold of cycles: the curve alpha0_fold(P) in (second parameter, alpha0).
+
+    With P = ``second_value`` the Hopf point is found as in :func:`hopf_curve` and its orbits are followed in
+    alpha0 (``ntst`` mesh intervals, at most ``orbit_nmax`` steps of at most ``orbit_dsmax``) to their first
+    limit point (LP), the fold where the unstable cycle of a subcritical Hopf point turns into the large stable
+    one. AUTO then continues that limit point of cycles in (P, alpha0) both ways until P leaves
+    ``second_range`` or ``nmax`` steps (the period is free along the curve), with the tolerances
+    :data:`FOLD_TOLERANCES`. The other arguments are those of :func:`hopf_curve`; towards a Bautin point the
+    curve ends where the fold's cycle shrinks onto the Hopf curve, and AUTO's last points there may stop
+    short of it.
+
+    Raises :class:`NoHopfError`, :class:`ContinuationError` (also where the orbit branch has no fold within
+    its steps), :class:`AutoTimeoutError` or :class:`ModelFileError`; warns as :func:`hopf_curve`.
+    """
+    text, job, names, sv, srange = _curve_setup(
+        states, rhs, parameter, second, alpha_range_deg, second_value, second_range,
+        names=names, equilibrium=equilibrium, hopf=hopf, nmax=nmax, ds=ds, dsmax=dsmax,
+        settings=settings, max_line=max_line,
+    )  # fmt: skip
+    job["curve"].update({**FOLD_TOLERANCES, **(settings or {})})
+    lo, hi = job["steady"]["parmin"], job["steady"]["parmax"]
+    job["periodic"] = {
+        **_TIGHT,
+        "ntst": ntst,
+        "ncol": 4,
+        "ds": 1e-3,
+        "dsmin": 1e-9,
+        "dsmax": orbit_dsmax,
+        "nmax": orbit_nmax,
+        "npr": orbit_nmax,
+        "parmin": lo,
+        "parmax": hi,
+        **(settings or {}),
+    }
+    raw = _run_auto_in(workdir, text, job, timeout, target=_fold_job)
+    out = _assemble_curve(raw, names, str(second), sv, srange, "fold")
+    del out["state"]
+    return FoldCurve(**out, fold_alpha0_deg=math.degrees(raw["fold"]["alpha0"]))
+
+
+def _curve_setup(
+    states, rhs, parameter, second, alpha_range_deg, second_value, second_range, *, names, equilibrium, hopf,
+    nmax, ds, dsmax, settings, max_line,
+):  # fmt: skip
+    """The .ode text and AUTO's job of a two-parameter run (:func:`hopf_curve`, :func:`fold_curve`), the state
+    names, the start value and the range of the second parameter."""
     states = list(states)
     names = tuple(str(s) for s in (states if names is None else names))
     lo, hi = (math.radians(float(a)) for a in alpha_range_deg)
@@ -764,12 +919,12 @@ def hopf_curve(
     }
     if not job["ds"] > 0:
         raise ValueError("ds must be positive (both directions are run)")
-
-    raw = _run_auto_in(workdir, text, job, timeout, target=_curve_job)
-    return _assemble_curve(raw, names, str(second), sv, (slo, shi))
+    return text, job, names, sv, (slo, shi)
 
 
-def _assemble_curve(raw, names, parameter, second_value, second_range) -> HopfCurve:
+def _assemble_curve(raw, names, parameter, second_value, second_range, what: str) -> dict:
+    """The fields of a :class:`HopfCurve` from the two runs of a two-parameter continuation (``what``: the
+    curve's name in the warnings)."""
     start = next(h for h in _hopf_points(raw["steady"]) if h.label == raw["hopf_label"])
     slo, shi = second_range
     points = []
@@ -777,7 +932,7 @@ def _assemble_curve(raw, names, parameter, second_value, second_range) -> HopfCu
         failed = [p for p in run if p["type"] == "MX"]
         if failed:
             warnings.warn(
-                f"AUTO failed to converge (MX) on the Hopf curve at {parameter} = "
+                f"AUTO failed to converge (MX) on the {what} curve at {parameter} = "
                 f"{failed[0]['second']:.6g}; points from there on are dropped",
                 RuntimeWarning,
                 stacklevel=3,
@@ -787,7 +942,7 @@ def _assemble_curve(raw, names, parameter, second_value, second_range) -> HopfCu
         if run and slo < min(values) and max(values) < shi:
             end = run[-1]
             warnings.warn(
-                f"the Hopf curve stops at {parameter} = {end['second']:.6g}, alpha0 = "
+                f"the {what} curve stops at {parameter} = {end['second']:.6g}, alpha0 = "
                 f"{math.degrees(end['alpha0']):.6g} deg, inside [{slo:.6g}, {shi:.6g}] "
                 "(increase nmax or dsmax)",
                 RuntimeWarning,
@@ -797,12 +952,19 @@ def _assemble_curve(raw, names, parameter, second_value, second_range) -> HopfCu
         points += [p for p in run[(1 if k else 0) :] if slo <= p["second"] <= shi]
     if len(points) < 2:
         raise ContinuationError(
-            f"AUTO computed fewer than two Hopf points in [{slo:.6g}, {shi:.6g}] "
-            "from the Hopf point; try a smaller ds or dsmax"
+            f"AUTO computed fewer than two points of the {what} curve in [{slo:.6g}, {shi:.6g}]; "
+            "try a smaller ds or dsmax"
         )
     points.sort(key=lambda p: p["second"])
+    # AUTO repeats the start point (and may stay on it for a few steps): keep one point per value
+    width = max(shi - slo, abs(second_value))
+    kept = points[:1]
+    for p in points[1:]:
+        if p["second"] - kept[-1]["second"] > 1e-9 * width:
+            kept.append(p)
+    points = kept
     alpha0 = np.array([p["alpha0"] for p in points])
-    return HopfCurve(
+    return dict(
         parameter=parameter,
         second_value=second_value,
         hopf=start,

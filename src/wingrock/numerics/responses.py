@@ -22,6 +22,7 @@ __all__ = [
     "VALIDITY",
     "Settings",
     "measure",
+    "fly",
     "simulate_models",
     "analytic_response",
     "slow_part",
@@ -76,26 +77,36 @@ def measure(t, beta, phi, theta, window: float) -> dict:
     return out
 
 
+def fly(field, z0, alpha0_deg: float, s: Settings, extra_params=()) -> tuple[simulate.Simulation, dict]:
+    """One simulation of ``field`` from ``z0`` at alpha0 (deg; ``extra_params``: the field's parameters after
+    it), stopped where it leaves :data:`VALIDITY`: (Simulation, {status, message, t_stop and, where it ran to
+    the end, the measurements of :func:`measure`, else limit_cycle False}). Wall times go to the log only: the
+    summary must be byte-identical between builds."""
+    sim = simulate.simulate(
+        field,
+        z0,
+        s.t_end,
+        params=[math.radians(alpha0_deg), *extra_params],
+        rtol=s.rtol,
+        atol=s.atol,
+        dt=s.dt,
+        validity=VALIDITY,
+    )
+    result = {"status": sim.status, "message": sim.message, "t_stop": sim.t_stop}
+    if sim.ok:
+        result.update(measure(sim.t, sim["beta"], sim["phi"], sim["theta"], s.window))
+    else:
+        result["limit_cycle"] = False
+    return sim, result
+
+
 def simulate_models(models: Models, alpha0_deg: float, attitude: dict, s: Settings) -> dict:
     """Integrate both models; returns {model: (Simulation, measurements)}."""
     y0, x0 = initial_states(models.gV, alpha0_deg, attitude)
     out = {}
     for name, field, z0 in (("numerical", models.full, y0), ("numerical_cubic", models.cubic, x0)):
-        sim = simulate.simulate(
-            field, z0, s.t_end, params=[math.radians(alpha0_deg)], rtol=s.rtol, atol=s.atol, dt=s.dt, validity=VALIDITY
-        )
-        # wall times go to the log only: the summary must be byte-identical between builds
-        result = {
-            "status": sim.status,
-            "message": sim.message,
-            "t_stop": sim.t_stop,
-            "initial_state": dict(zip(field.states, z0)),
-        }
-        if sim.ok:
-            result.update(measure(sim.t, sim["beta"], sim["phi"], sim["theta"], s.window))
-        else:
-            result["limit_cycle"] = False
-        out[name] = (sim, result)
+        sim, result = fly(field, z0, alpha0_deg, s)
+        out[name] = (sim, {**result, "initial_state": dict(zip(field.states, z0))})
     return out
 
 

@@ -7,6 +7,7 @@ environment: no creation dates, no software stamp in the PNG, a fixed SVG hash
 salt and TrueType (Type 42) fonts from the DejaVu family that matplotlib ships.
 """
 
+import textwrap
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -32,6 +33,7 @@ __all__ = [
     "fig6",
     "fig7",
     "fig_bifurcation",
+    "fig_threshold",
     "fig_sensitivity",
     "fig_map",
     "fig_uncertainty",
@@ -312,18 +314,52 @@ ORDERS = tuple(
 ERROR_LINEAR_PCT, ERROR_CLIP_PCT = 1.0, 100.0
 
 
-def fig_bifurcation(branch, comparison, orders, sweep, tolerance, alpha_range):
+#: Markers of the cycle bifurcations on fig_bifurcation, by kind (wingrock.numerics.floquet.KINDS).
+BIFURCATION_MARKERS = {"fold": "s", "pitchfork": "D", "branch_point": "P", "period_doubling": "v", "torus": "*"}
+
+
+def _cycle_bifurcations(ax, model, branch, found):
+    """Mark each cycle bifurcation of ``model``'s branch at its angle and its branch's beta amplitude there (the
+    amplitude interpolated between the two orbits around it), with its kind and angle; the table's columns."""
+    a, amp = np.asarray(branch["alpha0_deg"], dtype=float), np.asarray(branch["beta_amp"], dtype=float)
+    rows = {"bifurcation_model": [], "bifurcation_kind": [], "bifurcation_alpha0_deg": [], "bifurcation_beta_amp": []}
+    for b in found:
+        k = b["orbit"]
+        x = b["alpha0_deg"]
+        s = 0.0 if a[k + 1] == a[k] else (x - a[k]) / (a[k + 1] - a[k])
+        y = float(amp[k] + s * (amp[k + 1] - amp[k]))
+        ax.plot(x, y, BIFURCATION_MARKERS[b["kind"]], color="C4", mfc="none", ms=7)
+        ax.annotate(
+            f"{b['kind'].replace('_', ' ')} {x:.2f}$^\\circ$ ({model})",
+            (x, y),
+            textcoords="offset points",
+            xytext=(4, -10),
+            fontsize=6.5,
+            color="C4",
+        )
+        for key, value in zip(rows, (model, b["kind"], x, y)):
+            rows[key].append(value)
+    return rows
+
+
+def fig_bifurcation(branch, comparison, orders, sweep, tolerance, alpha_range, cubic=None, bifurcations=None):
     """Beyond the paper: the continued wing-rock branch (AUTO), the analytic amplitude sqrt(-mu/(2 p1)), every
     order of the theory and the Pade resummation (``orders``: orders.csv, in the branch's order, so that past a
     fold of cycles each order's line goes on from its unstable small cycle to its stable large one) and long
     simulations, with each
     theory's error against continuation on a symmetric-log axis (linear within +-1 %, clipped at +-100 % with a
     note: the paper's MTS error diverges at the Hopf point, where its onset differs); without a branch (no
-    onset) the axes span ``alpha_range`` (deg) and say so."""
+    onset) the axes span ``alpha_range`` (deg) and say so. ``cubic`` is the cubic model's symmetric cycle
+    (cubic_branch.csv), drawn in grey, and ``bifurcations`` ({"full": [...], "cubic": [...]}, the summaries'
+    cycle bifurcations) are marked on their branches with their kind and angle."""
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(7.5, 7.0), height_ratios=(3, 2))
     a, amp, stable = branch["alpha0_deg"], branch["beta_amp"], branch["stable"] > 0.5
     top.plot(a, np.where(stable, amp, np.nan), color="k", label="continuation (AUTO), stable")
     top.plot(a, np.where(~stable, amp, np.nan), color="k", ls="--", label="continuation (AUTO), unstable")
+    if cubic is not None and len(cubic["alpha0_deg"]):
+        ca, camp, cst = cubic["alpha0_deg"], cubic["beta_amp"], cubic["stable"] > 0.5
+        top.plot(ca, np.where(cst, camp, np.nan), color="0.55", lw=1.4, label="cubic Eq. 8, symmetric cycle, stable")
+        top.plot(ca, np.where(~cst, camp, np.nan), color="0.55", lw=1.4, ls=":", label="cubic Eq. 8, unstable")
     top.plot(
         comparison["alpha0_deg"],
         comparison["beta_amp_analytic"],
@@ -342,6 +378,12 @@ def fig_bifurcation(branch, comparison, orders, sweep, tolerance, alpha_range):
     top.plot(
         angles, [np.nan if s is None else s for s in sims], "o", mfc="none", color="C0", label="simulation (full model)"
     )
+    marks = {"bifurcation_model": [], "bifurcation_kind": [], "bifurcation_alpha0_deg": [], "bifurcation_beta_amp": []}
+    for model, table in (("full", branch), ("cubic", cubic)):
+        found = (bifurcations or {}).get(model) or []
+        if table is not None and found:
+            for key, values in _cycle_bifurcations(top, model, table, found).items():
+                marks[key] += values
     top.set_ylabel(r"$\beta$ amplitude (rad)")
     if len(amp):
         top.set_ylim(0, 1.3 * np.nanmax(amp))  # a truncation that runs away past the branch stays out of view
@@ -384,6 +426,16 @@ def fig_bifurcation(branch, comparison, orders, sweep, tolerance, alpha_range):
         "sweep_alpha0_deg": np.array(angles),
         "sweep_beta_amp_simulation": np.array(sims, dtype=float),
     }
+    if cubic is not None:
+        table.update(
+            {
+                "cubic_alpha0_deg": cubic["alpha0_deg"],
+                "cubic_beta_amp": cubic["beta_amp"],
+                "cubic_stable": cubic["stable"],
+            }
+        )
+    if any(marks.values()):
+        table.update({k: np.array(v) for k, v in marks.items()})
     return fig, table
 
 
@@ -411,6 +463,79 @@ SENSITIVITY_QUANTITIES = (
     ("p1", r"$p_1$ at the onset", r"1/(s rad$^2$)"),
     ("beta_amp", r"fifth-order $\beta$ amplitude", "rad"),
 )
+
+
+#: The outcomes of fig_threshold's simulations: marker, face colour and legend label.
+THRESHOLD_OUTCOMES = {
+    "trim": ("o", "none", "simulation returns to the trim"),
+    "wing_rock": ("^", "C3", "simulation ends in wing rock"),
+    "departure": ("v", "C3", "simulation departs (leaves the models' range)"),
+    "undecided": ("s", "0.5", "simulation undecided"),
+}
+
+
+def fig_threshold(table, summary, branch, alpha_range):
+    """Beyond the paper: the disturbance that starts wing rock below a subcritical onset. The unstable cycle's
+    beta amplitude along alpha0 (``table``: threshold.csv; AUTO, and the fifth and the best order beside it),
+    the stable cycle past the fold where there is one, the whole AUTO branch (``branch``: branch.csv) faintly,
+    the region that returns to the trim shaded, and at the check angles (``summary``: the ``threshold`` part of
+    summary.json) the outcomes of the simulations from a sideslip disturbance below and above the threshold with
+    the bisected threshold of a pure sideslip gust. Without a threshold the axes span ``alpha_range`` (deg) and
+    carry the summary's statement."""
+    fig, ax = plt.subplots(figsize=(7.0, 5.0))
+    a, amp, stable = (np.asarray(branch[k], dtype=float) for k in ("alpha0_deg", "beta_amp", "stable"))
+    ax.plot(a, np.where(stable > 0.5, amp, np.nan), color="0.6", lw=1.0,
+            label="AUTO branch, stable" if (stable > 0.5).any() else None)  # fmt: skip
+    ax.plot(a, np.where(stable > 0.5, np.nan, amp), color="0.6", lw=1.0, ls=":",
+            label="AUTO branch, unstable" if (stable <= 0.5).any() else None)  # fmt: skip
+    x, threshold = (np.asarray(table[k], dtype=float) for k in ("alpha0_deg", "beta_amp"))
+    theories = [k[len("beta_amp_") :] for k in table if k.startswith("beta_amp_")]
+    out = {"alpha0_deg": x, "threshold_beta_amp": threshold, "stable_cycle_beta_amp": table["stable_cycle_beta_amp"]}
+    if summary["exists"]:
+        ax.fill_between(x, 0, threshold, color="C2", alpha=0.15, lw=0, label="returns to the trim")
+        ax.plot(x, threshold, color="C3", lw=2.2, ls="--", label="unstable cycle (AUTO): the threshold")
+        beyond = np.asarray(table["stable_cycle_beta_amp"], dtype=float)
+        ax.plot(x, beyond, color="C0", lw=2.0,
+                label="stable cycle past the fold (AUTO)" if np.isfinite(beyond).any() else None)  # fmt: skip
+        for k, style in zip(theories, ("-.", ":")):
+            ax.plot(x, table[f"beta_amp_{k}"], color="k", lw=1.0, ls=style, label=f"theory, {k.replace('_', ' ')}")
+            out[f"{k}_beta_amp"] = np.asarray(table[f"beta_amp_{k}"], dtype=float)
+        seen = set()
+        checks = {"check_alpha0_deg": [], "check_beta0": [], "check_outcome": []}
+        for entry in summary["at"]:
+            for side in ("below", "above"):
+                run = entry[side]
+                marker, face, label = THRESHOLD_OUTCOMES[run["outcome"]]
+                ax.plot(entry["alpha0_deg"], run["beta0"], marker, ms=7, color="C3" if face != "none" else "C2",
+                        mfc=face, mew=1.2, label=None if run["outcome"] in seen else label, zorder=4)  # fmt: skip
+                seen.add(run["outcome"])
+                checks["check_alpha0_deg"].append(entry["alpha0_deg"])
+                checks["check_beta0"].append(run["beta0"])
+                checks["check_outcome"].append(run["outcome"])
+            gust = entry.get("gust")
+            if gust is not None:
+                ax.plot(entry["alpha0_deg"], gust["beta0"], "D", ms=5, color="k",
+                        label=None if "gust" in seen else "threshold of a pure sideslip gust (simulations)")  # fmt: skip
+                seen.add("gust")
+        out |= {k: np.asarray(v) for k, v in checks.items()}
+        ax.axvline(summary["hopf_deg"], color="0.3", lw=0.8, ls="--")
+        ax.annotate("onset", (summary["hopf_deg"], 0), xytext=(3, 3), textcoords="offset points", fontsize=8)
+        if summary["fold_deg"] is not None:
+            ax.axvline(summary["fold_deg"], color="0.3", lw=0.8, ls="-.")
+            ax.annotate("fold", (summary["fold_deg"], 0), xytext=(3, 3), textcoords="offset points", fontsize=8)
+        lo, hi = summary["range_deg"]
+        pad = 0.15 * (hi - lo)
+        ax.set_xlim(lo - pad, hi + pad)
+        ax.set_ylim(0, 1.3 * float(np.nanmax(np.concatenate([threshold, out["check_beta0"]]))))
+    else:
+        ax.set_xlim(*alpha_range)
+        ax.text(0.5, 0.5, textwrap.fill(summary["statement"], 60), transform=ax.transAxes, ha="center",
+                va="center", fontsize=9, bbox={"boxstyle": "round", "fc": "w", "ec": "0.6"})  # fmt: skip
+    ax.set_xlabel(r"$\alpha_0$ (deg)")
+    ax.set_ylabel(r"$\beta$ amplitude, disturbance $\beta_0$ (rad)")
+    ax.set_title("The disturbance that starts wing rock below the onset")
+    fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize=8)
+    return fig, out
 
 
 def fig_sensitivity(table, values, limit_cycle_deg, top=10):
@@ -479,12 +604,16 @@ def _onset_segments(curve, bautin):
     return v[order], a[order], kind[order]
 
 
-def fig_map(curve, grid, auto_curve, summary, validity=None):
+def fig_map(curve, grid, auto_curve, summary, validity=None, fold_curve=None):
     """Beyond the paper: the stability map over (P, alpha0) for the map's number P (``summary``: map.json):
     filled contours of the fifth-order beta amplitude (``grid``: map_grid.csv, long format; blank where there
     is no stable cycle), the onset curve (``curve``: map.csv) solid where supercritical and dashed where
     subcritical, AUTO's two-parameter continuation of the Hopf point (``auto_curve``: hopf_curve.csv, may be
-    empty) as markers on it, the Bautin points (stars, with the sign of p5) and the nominal value of P.
+    empty) as markers on it, the Bautin points (stars, with the sign of p5) and the nominal value of P; below
+    a subcritical onset the normal form's fold of cycles (map.csv's ``fold_deg``), AUTO's (``fold_curve``:
+    fold_curve.csv, may be empty or None) and the bistable band between the fold and the onset, shaded. The
+    lower panel gives that band's width, onset minus fold, which is too thin to read on the map: the normal
+    form's at the map's values and, at the points of map.json's ``fold_check``, AUTO's and the normal form's.
     ``validity``: the alpha0 range (deg) of the axes (map.json's "alpha0_deg"); None: the grid's. The colours
     span the amplitudes up to their largest, or up to their 95 % quantile (arrow on the colour bar) when the
     largest is more than twice that (near a fold of cycles, where the fifth order leaves its range)."""
@@ -493,7 +622,7 @@ def fig_map(curve, grid, auto_curve, summary, validity=None):
     gv, ga, gb = (np.asarray(grid[k], dtype=float) for k in ("value", "alpha0_deg", "beta_amp"))
     if validity is None and len(ga):
         validity = (float(ga.min()), float(ga.max()))
-    fig, ax = plt.subplots(figsize=(7.0, 5.2))
+    fig, (ax, bx) = plt.subplots(2, 1, figsize=(7.0, 7.0), sharex=True, height_ratios=(3, 1))
     xs, ys = np.unique(gv), np.unique(ga)
     if np.isfinite(gb).any() and len(xs) > 1 and len(ys) > 1:
         Z = np.full((len(ys), len(xs)), np.nan)
@@ -598,21 +727,30 @@ def fig_map(curve, grid, auto_curve, summary, validity=None):
             bbox={"boxstyle": "round", "fc": "w", "ec": "0.5", "alpha": 0.85},
         )
     ax.axvline(summary["nominal"], color="0.3", ls=":", lw=1.0, label=f"nominal {name} = {summary['nominal']:.4g}")
+    fv, fa = (
+        (np.array([]), np.array([]))
+        if fold_curve is None
+        else (np.asarray(fold_curve[k], dtype=float) for k in ("value", "alpha0_deg"))
+    )
+    band = _fold_panels(ax, bx, curve, fv, fa, summary)
     lo, hi = summary.get("range", (float(np.min(curve["value"])), float(np.max(curve["value"]))))
     ax.set_xlim(lo, hi)
     if validity is not None:
         ax.set_ylim(*validity)
-    ax.set_xlabel(f"{name} (the map's number P)")
+    bx.set_xlabel(f"{name} (the map's number P)")
     ax.set_ylabel(r"$\alpha_0$ (deg)")
     ax.set_title(f"Stability map over {name} and " + r"$\alpha_0$")
     ax.grid(False)
     # one column: the labels are long, and two side by side are wider than the figure
     fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=1, fontsize=8)
-    out = {k: np.asarray(curve[k], dtype=float) for k in ("value", "onset_deg", "p1", "p5")}
+    out = {k: np.asarray(curve[k], dtype=float) for k in ("value", "onset_deg", "p1", "p5", "fold_deg")}
     out["kind"] = np.asarray(curve["kind"]).astype(str)
     out |= {
         "auto_value": av,
         "auto_alpha0_deg": aa,
+        "fold_auto_value": fv,
+        "fold_auto_alpha0_deg": fa,
+        **band,
         "bautin_value": np.array([b["value"] for b in bautin], dtype=float),
         "bautin_alpha0_deg": np.array([b["alpha0_deg"] for b in bautin], dtype=float),
         "bautin_p5": np.array([b["p5"] for b in bautin], dtype=float),
@@ -623,10 +761,62 @@ def fig_map(curve, grid, auto_curve, summary, validity=None):
     return fig, out
 
 
+def _fold_panels(ax, bx, curve, fv, fa, summary) -> dict:
+    """fig_map's folds of cycles: the normal form's and AUTO's fold curves and the shaded bistable band on the
+    map ``ax``, the band's width on ``bx``; the width columns of the plotted data."""
+    v, onset, nf = (np.asarray(curve[k], dtype=float) for k in ("value", "onset_deg", "fold_deg"))
+    check = summary.get("fold_check") or {}
+    rows = check.get("rows", [])
+    cv = np.array([r["value"] for r in rows], dtype=float)
+    auto_width = np.array([r["onset_deg"] - r["auto_deg"] for r in rows], dtype=float)
+    nf_width = np.array([r["onset_deg"] - r["normal_form_deg"] for r in rows], dtype=float)
+    fifth_width = np.array([r["onset_deg"] - r["fifth_order_deg"] for r in rows], dtype=float)
+    order = np.argsort(cv)
+    colour = "C3"
+    if np.isfinite(nf).any():
+        ax.fill_between(v, nf, onset, where=np.isfinite(nf), color=colour, alpha=0.35, lw=0, label="bistable band")
+        ax.plot(v, nf, "-.", color=colour, lw=1.2, label=f"fold of cycles, normal form (order {check.get('order', 5)})")
+        bx.plot(
+            v,
+            onset - nf,
+            "-.",
+            color=colour,
+            lw=1.2,
+            label=f"normal form (order {check.get('order', 5)}), the map's values",
+        )
+    if len(fv):
+        ax.plot(fv, fa, "s", ms=2.0, color="k", mfc="none", mew=0.5, label="AUTO: fold of cycles continued")
+    if len(cv):
+        bx.plot(cv[order], auto_width[order], "s", ms=4, color="k", mfc="none", label="AUTO's fold")
+        at = "at AUTO's points"
+        bx.plot(cv[order], nf_width[order], "x", ms=4, color=colour, label=f"normal form (order {check['order']}) {at}")
+        if check["order"] != 5:
+            bx.plot(cv[order], fifth_width[order], "+", ms=5, color="0.4", label=f"normal form (order 5) {at}")
+    if not (np.isfinite(nf).any() or len(fv)):
+        bx.text(0.5, 0.5, "no fold of cycles on the map", transform=bx.transAxes, ha="center", va="center")
+    else:
+        bx.legend(fontsize=7, loc="best")
+    bx.set_ylabel("band width (deg)\nonset - fold")
+    bx.set_ylim(bottom=0)
+    return {
+        "band_nf_width_deg": onset - nf,
+        "check_value": cv[order],
+        "check_auto_width_deg": auto_width[order],
+        "check_nf_width_deg": nf_width[order],
+        "check_fifth_order_width_deg": fifth_width[order],
+    }
+
+
 #: The two quantities of the uncertainty study: samples.csv column, axis label, colour.
 UNCERTAINTY_QUANTITIES = (
     ("onset_deg", "onset (deg)", "C0"),
     ("beta_amp", r"fifth-order $\beta$ amplitude (rad)", "C2"),
+)
+#: The outputs of the Sobol' bars: uncertainty.json's "sobol" key
+#: (wingrock.studies.parameter_studies.SOBOL_OUTPUTS), legend label, colour.
+SOBOL_BARS = (
+    ("onset_censored_deg", "censored onset", "C0"),
+    ("beta_amp", "beta amplitude", "C2"),
 )
 
 
@@ -657,8 +847,9 @@ def fig_uncertainty(samples, summary):
     """Beyond the paper: the uncertainty study (``samples``: samples.csv, ``summary``: uncertainty.json):
     histograms over the A sample of the onset and of the fifth-order beta amplitude at the limit-cycle angle
     with the 5, 50 and 95 % quantiles (and 1.96 bootstrap standard errors), and the first-order and total
-    Sobol' indices of both with 1.96-standard-error bars per uncertain number. A quantity without data (a null
-    in the summary) gets a note instead of its histogram or bars."""
+    Sobol' indices of the onset censored to the validity range and of the amplitude (:data:`SOBOL_BARS`, over
+    every block) with 1.96-standard-error bars per uncertain number, the sum of the first-order indices in the
+    legend. A quantity without data (a null in the summary) gets a note instead of its histogram or bars."""
     fig, axes = plt.subplot_mosaic([["onset_deg", "beta_amp"], ["sobol", "sobol"]], figsize=(8.0, 6.5))
     matrix = np.asarray(samples.get("matrix", np.array([], dtype=str))).astype(str)
     A = matrix == "A"
@@ -699,9 +890,9 @@ def fig_uncertainty(samples, summary):
     x = np.arange(len(names))
     out["name"] = np.array(names, dtype=str)
     missing = []
-    bars = [(key, index) for key, _, _ in UNCERTAINTY_QUANTITIES for index in ("S1", "ST")]
+    bars = [(output, index) for output in SOBOL_BARS for index in ("S1", "ST")]
     width = 0.8 / len(bars)
-    for i, (key, index) in enumerate(bars):
+    for i, ((key, name, colour), index) in enumerate(bars):
         s = (summary.get("sobol") or {}).get(key) or {}
         value, se = s.get(index), s.get(f"{index}_se")
         column = f"{index}_{key}"
@@ -709,13 +900,13 @@ def fig_uncertainty(samples, summary):
             out[column] = out[f"{column}_se"] = np.full(len(names), np.nan)
             if index == "S1":
                 missing.append(
-                    f"{'onset' if key == 'onset_deg' else 'beta amplitude'}: no indices "
-                    f"({s.get('blocks', 0)} complete blocks, {s.get('dropped_blocks', 0)} dropped)"
+                    f"{name}: no indices ({s.get('missing', 0)} evaluations without a value, "
+                    f"{s.get('blocks', 0)} blocks)"
                 )
             continue
         value = np.array(value, dtype=float)
         se = np.array(se, dtype=float)
-        colour = dict((k, c) for k, _, c in UNCERTAINTY_QUANTITIES)[key]
+        total = f" (sum {s['S1_sum']:.2f}, se {s['S1_sum_se']:.2f})" if index == "S1" else ""
         ax.bar(
             x - 0.4 + (i + 0.5) * width,
             value,
@@ -726,7 +917,7 @@ def fig_uncertainty(samples, summary):
             alpha=1.0 if index == "ST" else 0.5,
             hatch=None,
             error_kw={"lw": 0.8},
-            label=f"{index}, {'onset' if key == 'onset_deg' else 'beta amplitude'}",
+            label=f"{index}, {name}{total}",
         )
         out[column], out[f"{column}_se"] = value, se
     ax.axhline(0, color="k", lw=0.8)
@@ -740,7 +931,7 @@ def fig_uncertainty(samples, summary):
     if not names:
         _note(ax, "no uncertain numbers declared: no Sobol' indices")
     if ax.get_legend_handles_labels()[0]:  # below the figure: clear of the error bars
-        fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=4, fontsize=8)
+        fig.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=2, fontsize=8)
     probability = summary.get("regime_probability") or {}
     regimes = ", ".join(
         f"{k.replace('_', ' ')} {100 * p['p']:.0f} %"

@@ -345,15 +345,117 @@ def markdown(summaries: dict[str, dict], source: str, name: str, sensitivity: di
             ("reading", "alpha0", "beta amp, continuation", "beta amp, simulation", "simulation", "beta amp, analytic"),
             rows,
         )
-    out += [""] + _theory_section(summaries)
+    out += [""] + cycle_bifurcations_section(summaries)
+    out += [""] + _theory_section(summaries) + _threshold_section(summaries)
     if sensitivity is not None:
         out += [""] + sensitivity_section(sensitivity)
     return "\n".join(out).rstrip("\n") + "\n"
 
 
+def _bifurcations(found):
+    return "none" if not found else "; ".join(f"{b['kind']} at {b['alpha0_deg']:.3f} deg" for b in found)
+
+
+def _cubic_sentence(reading, cubic):
+    """What the cubic model's symmetric cycle turns into, and the drift of its simulation against the multiplier."""
+    lost = cubic["loses_stability"]
+    if lost is None:
+        return [f"{reading}: the cubic model's symmetric cycle does not lose stability along its branch."]
+    out = [
+        f"{reading}: the cubic model's symmetric cycle loses stability at {lost['alpha0_deg']:.3f} deg "
+        f"({lost['kind']}, multiplier {lost['multiplier'][0]:.6f}{lost['multiplier'][1]:+.6f}i)."
+    ]
+    asym = cubic["asymmetric"]
+    if asym is not None:
+        state = "stable" if asym["stable"] else "unstable" if asym["unstable"] else "of mixed stability"
+        out.append(
+            f"The asymmetric cycles born there (mean roll {asym['phi_mean'][0]:.4f} to {asym['phi_mean'][1]:.4f} rad, "
+            f"by shooting) lie {asym['side']} it, from {asym['alpha0_deg'][0]:.4f} to {asym['alpha0_deg'][1]:.4f} deg: "
+            f"a {asym['criticality']} pitchfork of cycles, the asymmetric cycles {state} (largest nontrivial "
+            f"|mu| {asym['largest_multiplier']:.6f})."
+        )
+    drift = cubic["drift"]
+    if drift is not None:
+        rate = drift["floquet"]
+        text = (
+            f"At {drift['alpha0_deg']:.1f} deg the critical multiplier {rate['multiplier'][0]:.5f} over the period "
+            f"{rate['period']:.5f} s gives ln|mu|/T = {rate['growth_rate']:.5f} 1/s"
+        )
+        if drift["simulation"] is not None:
+            sim = drift["simulation"]
+            text += (
+                f"; the simulated drift of the cubic model (its roll averaged over a period) grows at "
+                f"{sim['growth_rate']:.5f} 1/s from {sim['t_start']:.0f} to {sim['t_end']:.0f} s "
+                f"({100 * drift['relative_difference']:+.1f}% from the multiplier's)"
+            )
+        out.append(
+            text + f"; the simulation ends with status {drift['status']} at t = {_fmt(drift['t_stop'], '.1f')} s."
+        )
+    return [" ".join(out)]
+
+
+def _models(cont):
+    """(model, its part of the summary) for the full model's branch and, where it has one, the cubic model's."""
+    cubic = cont.get("cubic", {})
+    return [("full", cont)] + ([("cubic (Eq. 8)", cubic)] if cubic.get("hopf_deg") is not None else [])
+
+
+#: The introduction of :func:`cycle_bifurcations_section`.
+CYCLE_INTRO = (
+    "Along each continued branch the nontrivial Floquet multipliers are followed from orbit to orbit: a real one "
+    "through +1 is a fold (the branch turns back) or, on a symmetric orbit, a symmetry-breaking pitchfork of cycles; "
+    "through -1 a period doubling; a complex pair a torus. Angles are interpolated between orbits."
+)
+
+
+def cycle_bifurcations_section(summaries) -> list[str]:
+    """Beyond the paper: the limit cycle's own bifurcations from its Floquet multipliers, for the full model's
+    branch and the cubic model's symmetric cycle of every reading (:mod:`wingrock.numerics.floquet`)."""
+    rows = [
+        (r, model, _range(part["range_deg"]), _bifurcations(part["bifurcations"]), part["multipliers"] or "no branch")
+        for r, s in summaries.items()
+        for model, part in _models(s["continuation"])
+    ]
+    header = ("reading", "model", "branch (deg)", "cycle bifurcations", "multipliers")
+    out = ["## Beyond the paper: the limit cycle's own bifurcations (Floquet multipliers)", "", CYCLE_INTRO, ""]
+    out += markdown_table(header, rows) + [""]
+    for r, s in summaries.items():
+        for _, part in _models(s["continuation"])[1:]:
+            out += _cubic_sentence(r, part) + [""]
+    return out
+
+
 #: Labels of the theories compared with the continued branch (summary "theory" keys): the paper's and those of
 #: :mod:`wingrock.reduction.orders`.
 THEORIES = {"paper": "paper's MTS (Eq. 10 ordering)", **theory_orders.NAMES}
+
+
+def _threshold_section(summaries) -> list[str]:
+    """Where wing rock starts below a subcritical onset (summary ``threshold``, :mod:`wingrock.numerics.threshold`):
+    each reading's statement and, at the check angles, AUTO's threshold beside the theory's and the
+    simulations'."""
+    out = ["## The disturbance that starts wing rock", ""]
+    out += [f"- reading {r}: {s['threshold']['statement']}" for r, s in summaries.items()] + [""]
+    rows = [
+        (
+            r,
+            f"{e['alpha0_deg']:.3f}",
+            f"{e['auto_beta_amp']:.4f}",
+            *(_fmt(e.get(f"{k}_beta_amp"), ".4f") for k in ("fifth_order", theory_orders.BEST)),
+            f"{e['below']['beta0']:.4f}: {e['below']['outcome']}",
+            f"{e['above']['beta0']:.4f}: {e['above']['outcome']}",
+            "none" if e["gust"] is None else f"{e['gust']['beta0']:.4f}",
+        )
+        for r, s in summaries.items()
+        for e in s["threshold"]["at"]
+    ]
+    if rows:
+        out += markdown_table(
+            ("reading", "alpha0", "threshold beta amp (AUTO)", "fifth order", theory_orders.NAMES[theory_orders.BEST],
+             "sideslip below: outcome", "sideslip above: outcome", "pure sideslip gust threshold"),
+            rows,
+        ) + [""]  # fmt: skip
+    return out
 
 
 def _range(pair):
@@ -519,6 +621,32 @@ def _signed(x, spec):
     return "n/a" if x is None or x != x else format(x, "+" + spec)
 
 
+def _fold_lines(m: dict) -> list[str]:
+    """The stability map's fold of cycles: the bistable band's statement and the normal form's fold against
+    AUTO's (map.json's ``bistable`` and ``fold_check``)."""
+    out = [f"- {m['bistable']['statement']}"] if m.get("bistable") else []
+    check = m.get("fold_check") or {}
+    rows = check.get("rows", [])
+    if not rows:
+        return out + ["- No fold of cycles continued by AUTO (no Bautin point with p5 < 0, or the check is off)."]
+    out += [
+        f"- AUTO's two-parameter continuation of the fold of cycles against the normal form's (order {check['order']} "
+        f"and 5), nearest the Bautin point first (`study/fold_curve.csv`; largest difference at order "
+        f"{check['order']}: {_fmt(check['max_abs_difference_deg'], '.2e')} deg):",
+        "",
+    ]
+    out += markdown_table(
+        ("P", "distance from the Bautin point", "onset (deg)", "fold, AUTO (deg)", f"order {check['order']} - AUTO",
+         "order 5 - AUTO"),
+        [
+            (f"{r['value']:.6g}", f"{r['distance']:.4g}", f"{r['onset_deg']:.4f}", f"{r['auto_deg']:.4f}",
+             _fmt(r["difference_deg"], "+.2e"), _fmt(r["fifth_order_difference_deg"], "+.2e"))
+            for r in rows
+        ],
+    )  # fmt: skip
+    return out
+
+
 def study_markdown(sensitivity: dict, stability_map: dict, uncertainty: dict) -> str:
     """study/report.md: the sensitivities, the stability map and the uncertainty study of one reading."""
     out = [f"# Parameter studies, reading {sensitivity['reading']}", ""] + sensitivity_section(sensitivity)
@@ -546,6 +674,7 @@ def study_markdown(sensitivity: dict, stability_map: dict, uncertainty: dict) ->
         )
     else:
         out.append("- No AUTO check (switched off, or no Hopf point at the nominal numbers).")
+    out += _fold_lines(m)
     out += ["", "## Uncertainty", ""]
     u = uncertainty
     if not u["uncertain"]:
@@ -584,12 +713,30 @@ def study_markdown(sensitivity: dict, stability_map: dict, uncertainty: dict) ->
             "Samples without a result, by cause: " + ", ".join(f"{k} {v}" for k, v in u["causes"].items()) + ".",
             "",
         ]
-    for key, label in (("onset_deg", "onset"), ("beta_amp", "beta amplitude")):
+    c = u["censored_onset"]
+    lo, hi = c["validity_deg"]
+    labels = {
+        "onset_censored_deg": f"onset censored to the validity range [{lo:g}, {hi:g}] deg (a variant without an "
+        f"onset counts as {hi:g} deg, no onset below it: {c['at_alpha0_max']} of {u['evaluations']} evaluations; "
+        f"or as {lo:g} deg where its Dutch roll is undamped from {lo:g} deg on: {c['at_alpha0_min']})",
+        "beta_amp": f"beta amplitude at {u['limit_cycle_deg']:g} deg (0 where the trim is stable)",
+    }
+    for key, label in labels.items():
         s = u["sobol"][key]
         if s is None or s["S1"] is None:
-            out += [f"Sobol' indices of the {label}: not available (too few complete samples).", ""]
+            why = (
+                f"{s['missing']} of {u['evaluations']} evaluations have no value (causes above), and indices over "
+                "the blocks without them would be those of a selection of the samples"
+                if s and s["missing"]
+                else "too few samples, or no variance"
+            )
+            out += [f"Sobol' indices of the {label}: not available ({why}).", ""]
             continue
-        out += [f"Sobol' indices of the {label} ({s['blocks']} complete blocks, {s['dropped_blocks']} dropped):", ""]
+        out += [
+            f"Sobol' indices of the {label}, over all {s['blocks']} blocks; the first-order indices add up to "
+            f"{s['S1_sum']:.3f} +- {s['S1_sum_se']:.2g}:",
+            "",
+        ]
         out += markdown_table(
             ("number", "first order S1", "total ST"),
             [

@@ -87,11 +87,18 @@ def classify(grid, dutch_roll_real, eigenvalue_crossings, mu_crossings, p1_at_on
             state = "stable throughout: the Dutch roll is damped at every angle"
         elif finite.size and np.all(finite > 0):
             state = "unstable throughout: the Dutch roll grows at every angle"
-        else:
+        elif onset is None:
             state = "the Dutch roll changes stability only from unstable to stable with increasing alpha0"
+        else:
+            state = f"damped below {onset:.3f} deg and growing above it, by the Dutch-roll eigenvalue"
+        which = (
+            "neither mu nor the real part of the Dutch-roll eigenvalue changes sign from - to +"
+            if onset is None
+            else f"the real part of the Dutch-roll eigenvalue changes sign from - to + at {onset:.3f} deg, but "
+            "mu, the theory's damping, does not, so the theory has no onset"
+        )
         statements.append(
-            f"No wing-rock onset in the validity range [{lo:g}, {hi:g}] deg: neither mu nor the "
-            f"real part of the Dutch-roll eigenvalue changes sign from - to +; the trim is {state}."
+            f"No wing-rock onset in the validity range [{lo:g}, {hi:g}] deg: {which}; the trim is {state}."
         )
     elif p1_at_onset > 0:
         regime = "subcritical"

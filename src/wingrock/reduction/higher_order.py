@@ -245,14 +245,18 @@ def fold(model: AircraftNormalForm, hopf_deg: float, limit_deg: float, steps: in
         return math.nan if not crit else float(F(crit[0]))
 
     grid = np.linspace(hopf_deg, limit_deg, steps + 1)[1:]
-    previous, before = None, hopf_deg
+    before = hopf_deg
     for a in grid:
         h = height(a)
         if not math.isfinite(h):
             return None
         if h < 0:
-            return brentq(height, before, a, xtol=1e-8) if previous is not None else None
-        previous, before = h, a
+            # past the fold within the first step (near a Bautin point): the bracket starts at the Hopf point,
+            # where F = p1 u + p5 u^2 + ... has its positive maximum
+            if before == hopf_deg and not height(hopf_deg) > 0:
+                return None
+            return brentq(height, before, a, xtol=1e-8)
+        before = a
     return None
 
 

@@ -471,7 +471,7 @@ def simulate_member(ens: Ensemble, member: int, alpha0_deg: float, settings, att
     :func:`wingrock.numerics.responses.simulate_models` settings, ``settings``: :class:`wingrock.numerics.responses.Settings`): its status
     and, where it ends on a limit cycle, the measured amplitudes, pitch offset and frequency."""
     from wingrock.model import eom
-    from wingrock.numerics import codegen, responses, simulate
+    from wingrock.numerics import codegen, responses
     from wingrock.numerics.compiled import initial_states
 
     ac = member_aircraft(ens, member)
@@ -479,25 +479,5 @@ def simulate_member(ens: Ensemble, member: int, alpha0_deg: float, settings, att
         eom.Y, eom.as_floats(eom.full_model(ac)), (eom.a0,), cache_dir=codegen.default_cache_dir()
     )
     y0, _ = initial_states(float(eom.Constants.of(ac).gV), alpha0_deg, attitude)
-    sim = simulate.simulate(
-        field,
-        y0,
-        settings.t_end,
-        params=[math.radians(alpha0_deg)],
-        rtol=settings.rtol,
-        atol=settings.atol,
-        dt=settings.dt,
-        validity=responses.VALIDITY,
-    )
-    out = {
-        "member": int(member),
-        "alpha0_deg": alpha0_deg,
-        "status": sim.status,
-        "message": sim.message,
-        "t_stop": sim.t_stop,
-    }
-    if sim.ok:
-        out.update(responses.measure(sim.t, sim["beta"], sim["phi"], sim["theta"], settings.window))
-    else:
-        out["limit_cycle"] = False
-    return out
+    _, result = responses.fly(field, y0, alpha0_deg, settings)
+    return {"member": int(member), "alpha0_deg": alpha0_deg, **result}

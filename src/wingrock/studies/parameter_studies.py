@@ -12,11 +12,17 @@ many vectors of the data file's numbers, with no sympy:
   (generalised Hopf) points where p1 = 0 with the quintic coefficient p5 there, and the fifth-order beta
   amplitude over (P, alpha0). At a Bautin point with p5 < 0 a fold of cycles (a saddle-node of limit
   cycles) is born on the subcritical side: there the stable large cycle coexists with the stable trim, the
-  hysteresis of a dangerous onset (Kuznetsov, Elements of Applied Bifurcation Theory, Sec. 8.3).
+  hysteresis of a dangerous onset (Kuznetsov, Elements of Applied Bifurcation Theory, Sec. 8.3). The
+  normal form's fold of cycles (:func:`wingrock.reduction.higher_order.fold` of each variant) bounds that
+  bistable band below the onset curve; :func:`fold_start` places AUTO's two-parameter continuation of it and
+  :func:`fold_check` and :func:`bistable_band` compare the two and describe the band.
 * :func:`design`, :func:`evaluate_rows` and :func:`analyse_samples`: uncertainty propagation of declared
   uncertainties by a scrambled Sobol' sequence in Saltelli's design (A, B and the D matrices A_B^(i)), with
   quantiles, regime probabilities, first-order and total Sobol' indices (Saltelli et al., Comput. Phys.
-  Commun. 181, 2010, Eq. (b) of Table 2 for S_i and Jansen's estimator for S_Ti) and their standard errors.
+  Commun. 181, 2010, Eq. (b) of Table 2 for S_i and Jansen's estimator for S_Ti, the formulas of
+  ``SALib.analyze.sobol``) and their standard errors. The indices are taken over every block of the design:
+  the onset's are those of the onset censored to the validity range (:func:`censored_onset`), which every
+  variant has, so that no sample is selected away; an output some variant lacks gets no indices at all.
 """
 
 from __future__ import annotations
@@ -34,18 +40,28 @@ __all__ = [
     "BOOTSTRAP",
     "REGIMES",
     "AUTO_TOLERANCE_DEG",
+    "MAP_COLUMNS",
+    "FOLD_BAUTIN_MARGIN",
+    "FOLD_ORDER",
     "SENSITIVITY_COLUMNS",
     "RESULT_COLUMNS",
+    "SOBOL_OUTPUTS",
+    "MIN_BLOCKS",
     "Uncertainty",
     "limit_cycle_angle",
     "first_onset",
+    "censored_onset",
     "sensitivity_rows",
     "map_parameter",
     "map_values",
+    "map_axis",
     "map_points",
     "criticality",
     "merge_map",
     "auto_check",
+    "fold_start",
+    "fold_check",
+    "bistable_band",
     "design",
     "design_columns",
     "design_parameters",
@@ -57,6 +73,14 @@ __all__ = [
     "analyse_samples",
 ]
 
+#: The order of the map's fold of cycles: near a Bautin point p5 is small and the seventh-order term decides the
+#: fold's place (the fifth order's error exceeds the bistable band's width there); derive_model expands to it.
+FOLD_ORDER = 9
+#: AUTO's fold curve stops this fraction of the subcritical stretch's width short of the Bautin point, where the
+#: fold's cycle shrinks to zero and the fold's extended system becomes singular (:func:`fold_start`).
+FOLD_BAUTIN_MARGIN = 0.03
+#: The per-value columns of the map (map.csv, besides ``value`` and ``kind``).
+MAP_COLUMNS = ("onset_deg", "p1", "p5", "l2", "fold_deg")
 #: The change of a number for the "per 10 %" columns of the sensitivity table.
 RELATIVE_CHANGE = 0.1
 #: Quantiles of the uncertainty study.
@@ -82,7 +106,22 @@ SENSITIVITY_COLUMNS = (
     "margin_per_10pct",
 )
 #: The results of each variant (samples.csv after row, block, matrix and the uncertain numbers).
-RESULT_COLUMNS = ("regime", "onset_deg", "p1", "beta_amp", "phi_amp", "theta_mean", "lateral_freq", "cause")
+RESULT_COLUMNS = (
+    "regime",
+    "onset_deg",
+    "onset_censored_deg",
+    "p1",
+    "beta_amp",
+    "phi_amp",
+    "theta_mean",
+    "lateral_freq",
+    "cause",
+)
+#: The outputs of uncertainty.json's Sobol' indices (columns of samples.csv): the censored onset, defined for
+#: every variant, and the fifth-order beta amplitude at the limit-cycle angle (0 where the trim is stable).
+SOBOL_OUTPUTS = ("onset_censored_deg", "beta_amp")
+#: Fewest blocks of Saltelli's design the Sobol' indices are estimated from.
+MIN_BLOCKS = 8
 
 
 def limit_cycle_angle(configured, analysis_json) -> float:
@@ -100,6 +139,23 @@ def first_onset(model: ParametricModel, P=None) -> float | None:
     from wingrock.paper.regime import first_up
 
     return first_up(parametric.onsets(model, P).crossings)
+
+
+def censored_onset(scan: parametric.Onsets, validity) -> float:
+    """The onset censored to the validity range ``validity`` = (alpha0_min, alpha0_max) (deg), which every
+    variant has: the onset (first - to + crossing of Re lambda_DR on the linear ``scan``,
+    :func:`wingrock.model.parametric.onsets`) where there is one; without one, alpha0_min where the Dutch roll
+    is undamped (Re lambda_DR >= 0) at alpha0_min (left-censored: wing rock from the range's lower end on, any
+    onset lies at or below it), else alpha0_max (right-censored: no onset below alpha0_max; the Dutch roll is
+    damped throughout, or not oscillatory at alpha0_min). Its variance decomposition is defined on every
+    sample, so the Sobol' indices need no selection of the variants that have an onset."""
+    from wingrock.paper.regime import first_up
+
+    onset = first_up(scan.crossings)
+    if onset is not None:
+        return float(onset)
+    lo, hi = validity
+    return float(lo) if scan.dutch_roll_real[0] >= 0 else float(hi)
 
 
 # -- sensitivities -----------------------------------------------------------------------------------------
@@ -150,31 +206,57 @@ def map_values(model: ParametricModel, name: str, half_width: float, points: int
     return np.linspace(max(nominal - span, lo + margin), min(nominal + span, hi - margin), points)
 
 
+def map_axis(model: ParametricModel, config: dict, sensitivity: dict) -> tuple[str, np.ndarray]:
+    """The map's number and its values from the configuration's ``study.map`` (``config``) and
+    sensitivity.json: :func:`map_parameter` and :func:`map_values`."""
+    name = map_parameter(config["parameter"], sensitivity)
+    return name, map_values(model, name, config["half_width"], config["points"])
+
+
 def _with(model: ParametricModel, name: str, value: float) -> np.ndarray:
     P = model.nominal.copy()
     P[model.index[name]] = value
     return P
 
 
-def _hopf(model: ParametricModel, P) -> dict:
-    """The first onset of a variant with p1 (order 3) and p5, l2 (order 5) there; nan where none."""
+class _Variant:
+    """One variant's reduction to ``order`` (at most the model's), as :func:`wingrock.reduction.higher_order.fold`
+    reads it."""
+
+    def __init__(self, model: ParametricModel, P, order: int = FOLD_ORDER):
+        self.model, self.P, self.order = model, P, min(order, model.order)
+
+    def normal_form(self, alpha0_deg: float):
+        return parametric.try_reduction(self.model, alpha0_deg, self.P, self.order)[0]
+
+
+def _hopf(model: ParametricModel, P, folds: bool = True) -> dict:
+    """The first onset of a variant with p1 (order 3) and p5, l2 (order 5) there, and below a subcritical onset
+    the normal form's fold of cycles at :data:`FOLD_ORDER` (at most the model's; :func:`wingrock.reduction.higher_order.fold`
+    between the onset and the validity range's start); nan where none."""
+    from wingrock.reduction.higher_order import fold
+
     onset = first_onset(model, P)
-    out = {"onset_deg": math.nan, "p1": math.nan, "p5": math.nan, "l2": math.nan}
+    out = {"onset_deg": math.nan, "p1": math.nan, "p5": math.nan, "l2": math.nan, "fold_deg": math.nan}
     if onset is None:
         return out
     out["onset_deg"] = onset
     nf, _ = parametric.try_reduction(model, onset, P, 5)
     if nf is not None:
         out.update(p1=nf.p1, p5=nf.p5, l2=nf.l2)
+        if folds and nf.p1 > 0:
+            folded = fold(_Variant(model, P), onset, model.validity[0])
+            out["fold_deg"] = math.nan if folded is None else folded
     return out
 
 
 def map_points(model: ParametricModel, name: str, values, alpha0_deg) -> dict:
-    """For each value of number ``name``: the onset, p1, p5 and l2 there, and the fifth-order beta amplitude
-    at each alpha0 of ``alpha0_deg`` (nan: no stable cycle of the fifth order). Arrays keyed by column."""
+    """For each value of number ``name``: the onset, p1, p5 and l2 there, the normal form's fold of cycles below
+    a subcritical onset (``fold_deg``), and the fifth-order beta amplitude at each alpha0 of ``alpha0_deg``
+    (nan: no stable cycle of the fifth order). Arrays keyed by column."""
     values = np.asarray(values, dtype=float)
     alpha0_deg = np.asarray(alpha0_deg, dtype=float)
-    curve = {k: [] for k in ("onset_deg", "p1", "p5", "l2")}
+    curve = {k: [] for k in MAP_COLUMNS}
     amp = np.full((len(values), len(alpha0_deg)), np.nan)
     for i, v in enumerate(values):
         P = _with(model, name, v)
@@ -231,14 +313,13 @@ def merge_map(model: ParametricModel, name: str, points: dict, kind=None) -> dic
     v, p1 = points["value"], points["p1"]
 
     def p1_at(x):
-        h = _hopf(model, _with(model, name, x))
-        return h["p1"]
+        return _hopf(model, _with(model, name, x), folds=False)["p1"]
 
     bautin = []
     for a, b, fa, fb in zip(v, v[1:], p1, p1[1:]):
         if np.isfinite(fa) and np.isfinite(fb) and fa * fb < 0:
             x = brentq(p1_at, a, b, xtol=1e-12 * max(1.0, abs(a)), rtol=1e-12)
-            h = _hopf(model, _with(model, name, x))
+            h = _hopf(model, _with(model, name, x), folds=False)
             fold = h["p5"] < 0
             bautin.append(
                 {
@@ -276,6 +357,110 @@ def merge_map(model: ParametricModel, name: str, points: dict, kind=None) -> dic
     }
 
 
+def fold_start(summary: dict, points: dict) -> tuple[float, tuple[float, float]] | None:
+    """Where AUTO starts the fold of cycles of the map's first Bautin point with p5 < 0 (``summary``:
+    :func:`merge_map`; ``points``: :func:`map_points` with ``kind``): the map's value of P nearest the middle of
+    the subcritical stretch next to the Bautin point that has a normal-form fold, and that stretch's range
+    (from :data:`FOLD_BAUTIN_MARGIN` of its width past the Bautin point to its far end); None without such a
+    point."""
+    v, kind, folded = (np.asarray(points[k]) for k in ("value", "kind", "fold_deg"))
+    for b in summary["bautin"]:
+        if not b["fold_of_cycles"]:
+            continue
+        i = int(np.searchsorted(v, b["value"]))  # v[i - 1] < value < v[i]
+        step = 1 if i < len(v) and kind[i] == "subcritical" else -1
+        j = i if step == 1 else i - 1
+        stretch = []
+        while 0 <= j < len(v) and kind[j] == "subcritical":
+            stretch.append(j)
+            j += step
+        usable = [k for k in stretch if np.isfinite(folded[k])]
+        if not usable:
+            continue
+        far = float(v[stretch[-1]])
+        middle = 0.5 * (b["value"] + far)
+        start = min(usable, key=lambda k: abs(v[k] - middle))
+        # AUTO's steps shrink without end where the fold's cycle shrinks onto the Bautin point: stop short of it
+        near = b["value"] + FOLD_BAUTIN_MARGIN * (far - b["value"])
+        return float(v[start]), (min(near, far), max(near, far))
+    return None
+
+
+def fold_check(curve: dict, model: ParametricModel, name: str, bautin_value: float | None, points: int = 12) -> dict:
+    """The normal form's fold of cycles against AUTO's (``curve``: fold_curve.csv, empty: no check): at up to
+    ``points`` of AUTO's points, evenly spread over the curve, the normal form's fold for that value of P at
+    :data:`FOLD_ORDER` (``normal_form_deg``, the map's) and at the fifth order (``fifth_order_deg``), with the
+    distance from the Bautin point; rows sorted by that distance (nearest first)."""
+    from wingrock.reduction.higher_order import fold
+
+    value, alpha0 = (np.asarray(curve[k], dtype=float) for k in ("value", "alpha0_deg"))
+    order = min(FOLD_ORDER, model.order)
+    if len(value) == 0 or bautin_value is None:
+        return {"points": 0, "order": order, "rows": [], "max_abs_difference_deg": None}
+    rows = []
+    for k in np.unique(np.linspace(0, len(value) - 1, points).round().astype(int)):
+        P = _with(model, name, value[k])
+        h = _hopf(model, P)
+        fifth = fold(_Variant(model, P, 5), h["onset_deg"], model.validity[0]) if math.isfinite(h["p1"]) else None
+        rows.append(
+            {
+                "value": float(value[k]),
+                "distance": float(abs(value[k] - bautin_value)),
+                "onset_deg": h["onset_deg"],
+                "auto_deg": float(alpha0[k]),
+                "normal_form_deg": h["fold_deg"],
+                "difference_deg": h["fold_deg"] - float(alpha0[k]),
+                "fifth_order_deg": math.nan if fifth is None else fifth,
+                "fifth_order_difference_deg": math.nan if fifth is None else fifth - float(alpha0[k]),
+            }
+        )
+    rows.sort(key=lambda r: r["distance"])
+    diffs = [abs(r["difference_deg"]) for r in rows if math.isfinite(r["difference_deg"])]
+    return {
+        "points": len(rows),
+        "order": order,
+        "rows": rows,
+        "max_abs_difference_deg": max(diffs) if diffs else None,
+    }
+
+
+def bistable_band(points: dict, curve: dict, name: str) -> dict | None:
+    """The band of alpha0 below a subcritical onset where the stable trim and the large stable cycle coexist,
+    between the onset curve and the fold of cycles: AUTO's fold (``curve``: fold_curve.csv, interpolated in P)
+    where it covers the value of P, else the normal form's (``points``: the map's ``fold_deg``). None where
+    the map has no fold."""
+    v, onset, nf_fold = (np.asarray(points[k], dtype=float) for k in ("value", "onset_deg", "fold_deg"))
+    av, aa = (np.asarray(curve[k], dtype=float) for k in ("value", "alpha0_deg"))
+    order = np.argsort(av)
+    av, aa = av[order], aa[order]
+    if len(av) > 1:
+        covered, auto = (v >= av[0]) & (v <= av[-1]), np.interp(v, av, aa)
+    else:
+        covered, auto = np.zeros(v.shape, bool), np.full(v.shape, np.nan)
+    fold = np.where(covered, auto, nf_fold)
+    width = onset - fold
+    ok = np.isfinite(width)
+    if not ok.any():
+        return None
+    k = int(np.nanargmax(np.where(ok, width, np.nan)))
+    lo, hi = float(v[ok].min()), float(v[ok].max())
+    return {
+        "range": [lo, hi],
+        "max_width_deg": float(width[k]),
+        "at_value": float(v[k]),
+        "onset_deg": float(onset[k]),
+        "fold_deg": float(fold[k]),
+        "source": "AUTO" if covered[k] else "normal form",
+        "statement": (
+            f"For {name} from {lo:.4g} to {hi:.4g} the onset is subcritical with a fold of cycles below it: "
+            f"between the fold and the onset the stable trim and a large stable wing-rock cycle coexist (a band "
+            f"up to {width[k]:.3g} deg wide, at {name} = {v[k]:.4g}: fold {fold[k]:.3f} deg, onset "
+            f"{onset[k]:.3f} deg). Wing rock starts at the onset as alpha0 rises and stops only at the fold as "
+            "it falls; inside the band a disturbance larger than the unstable cycle starts it."
+        ),
+    }
+
+
 # -- uncertainty ---------------------------------------------------------------------------------------------
 
 
@@ -295,10 +480,15 @@ class Uncertainty(dict):
 def design(model: ParametricModel, uncertainty: Uncertainty, samples: int, seed: int) -> dict:
     """Saltelli's design: a scrambled Sobol' sequence of dimension 2 D (``seed``) gives A and B (``samples``
     rows each, D uncertain numbers), and A_B^(i) is A with column i from B. Rows are returned block by block
-    (A_j, A_B^(1)_j, ..., A_B^(D)_j, B_j), as SALib orders them: {"P": (rows, numbers) full parameter
-    vectors, "block": (rows,), "matrix": (rows,) "A", "AB1", ..., "B"}."""
+    (A_j, A_B^(1)_j, ..., A_B^(D)_j, B_j), as SALib orders them (``calc_second_order=False``): {"P": (rows,
+    numbers) full parameter vectors, "block": (rows,), "matrix": (rows,) "A", "AB1", ..., "B"}. ``samples``
+    must be a power of two: the first 2^m points of a Sobol' sequence are balanced, other counts are not
+    (ValueError)."""
     from scipy.stats import norm, qmc
 
+    m = int(round(math.log2(samples))) if samples > 0 else 0
+    if 2**m != samples:
+        raise ValueError(f"the samples of Saltelli's design must be a power of two, not {samples}")
     names = list(uncertainty)
     D = len(names)
     if D == 0:
@@ -308,9 +498,7 @@ def design(model: ParametricModel, uncertainty: Uncertainty, samples: int, seed:
             "block": np.empty(0, int),
             "matrix": np.empty(0, str),
         }
-    sobol = qmc.Sobol(d=2 * D, scramble=True, seed=seed)
-    m = int(round(math.log2(samples)))
-    u = sobol.random_base2(m) if 2**m == samples else sobol.random(samples)
+    u = qmc.Sobol(d=2 * D, scramble=True, seed=seed).random_base2(m)
     u = np.clip(u, 1e-12, 1 - 1e-12)
     nominal = np.array([model.nominal[model.index[n]] for n in names])
     sigma = uncertainty.sigma(model)
@@ -385,7 +573,8 @@ def sample_rows(samples: dict) -> list[dict]:
 
 
 def evaluate_rows(model: ParametricModel, P, *, limit_cycle_deg: float | None, progress=None) -> list[dict]:
-    """:func:`wingrock.model.parametric.evaluate` of each row of ``P``, with the cause of a missing onset or cycle:
+    """:func:`wingrock.model.parametric.evaluate` of each row of ``P``, its :func:`censored_onset` (the model's
+    validity range), and the cause of a missing onset or cycle:
     ``no_onset``, ``refused_at_onset`` or ``refused_at_limit_cycle`` (the reduction engine refused), ``no_cycle``
     (mu > 0 at the limit-cycle angle but no stable cycle of the fifth order: a subcritical onset, or past the
     fold of the truncated equation), joined by ``+``, or ``-``. Where the trim is stable at the limit-cycle angle (mu < 0) the amplitudes are
@@ -413,6 +602,7 @@ def evaluate_rows(model: ParametricModel, P, *, limit_cycle_deg: float | None, p
             {
                 "regime": v.regime,
                 "onset_deg": v.onset_deg,
+                "onset_censored_deg": censored_onset(scan, model.validity),
                 "p1": v.p1,
                 "beta_amp": v.beta_amp,
                 "phi_amp": v.phi_amp,
@@ -424,43 +614,49 @@ def evaluate_rows(model: ParametricModel, P, *, limit_cycle_deg: float | None, p
     return out
 
 
-def _sobol_indices(y: np.ndarray, D: int) -> tuple[np.ndarray, np.ndarray]:
-    """First-order and total indices from Saltelli blocks y (blocks, D + 2): A, A_B^(1..D), B. The outputs are
-    centred first (the estimators are invariant to a shift, their variance is not: an onset of 29 +- 3 deg
-    would otherwise carry the 29^2 in every product)."""
-    y = y - y[:, [0, -1]].mean()
+def _sobol_indices(y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """First-order and total indices from Saltelli blocks y (blocks, D + 2): A, A_B^(1..D), B.
+
+    The formulas of ``SALib.analyze.sobol``: the outputs centred on the mean of every evaluation (the
+    estimators are invariant to a shift in expectation, their variance is not: an onset of 29 +- 3 deg would
+    otherwise carry the 29^2 in every product), V the variance of A and B together (1 / (2 N)), S_i =
+    mean(f_B (f_ABi - f_A)) / V (Saltelli 2010) and S_Ti = mean((f_A - f_ABi)^2) / (2 V) (Jansen)."""
+    y = y - y.mean()
     fA, fB, fAB = y[:, 0], y[:, -1], y[:, 1:-1]
-    var = np.var(np.concatenate([fA, fB]), ddof=1)
+    var = np.var(np.concatenate([fA, fB]))
     S1 = np.mean(fB[:, None] * (fAB - fA[:, None]), axis=0) / var
     ST = 0.5 * np.mean((fA[:, None] - fAB) ** 2, axis=0) / var
     return S1, ST
 
 
 def sobol_indices(y: np.ndarray, D: int, seed: int, resamples: int = BOOTSTRAP) -> dict:
-    """S1, ST and their bootstrap standard errors over the complete blocks of y (blocks, D + 2); blocks with a
-    nan are dropped whole (the estimators need every matrix of a block), and counted."""
+    """S1, ST, the sum of the S1 and their bootstrap standard errors (``resamples`` resamples of whole blocks,
+    ``seed``) over every block of y (blocks, D + 2, Saltelli's order :func:`design`).
+
+    Every block is used: an output that some evaluation lacks (nan) gets no indices (None, with the count of
+    evaluations without a value under ``missing``), for the estimate over the complete blocks alone would be
+    that of a selection of the samples, biased (first-order indices that add up to more than one). So does an
+    output with fewer than :data:`MIN_BLOCKS` blocks or without variance. An output with a value everywhere,
+    such as :func:`censored_onset`, always has its indices."""
     y = np.asarray(y, dtype=float).reshape(-1, D + 2)
-    complete = np.all(np.isfinite(y), axis=1)
-    z = y[complete]
-    if len(z) < 8 or np.var(np.concatenate([z[:, 0], z[:, -1]])) == 0:
-        return {
-            "S1": None,
-            "ST": None,
-            "S1_se": None,
-            "ST_se": None,
-            "blocks": int(len(z)),
-            "dropped_blocks": int((~complete).sum()),
-        }
-    S1, ST = _sobol_indices(z, D)
+    missing = int((~np.isfinite(y)).sum())
+    out = {"S1": None, "ST": None, "S1_se": None, "ST_se": None, "S1_sum": None, "S1_sum_se": None}
+    out |= {"blocks": int(len(y)), "missing": missing}
+    # an output without variance (beyond the rounding of a constant) has no indices
+    AB = np.concatenate([y[:, 0], y[:, -1]])
+    if missing or len(y) < MIN_BLOCKS or np.ptp(AB) <= 1e-12 * np.abs(AB).max(initial=0.0):
+        return out
+    S1, ST = _sobol_indices(y)
     rng = np.random.default_rng(seed)
-    boot = [_sobol_indices(z[rng.integers(0, len(z), len(z))], D) for _ in range(resamples)]
-    return {
+    boot = [_sobol_indices(y[rng.integers(0, len(y), len(y))]) for _ in range(resamples)]
+    S1_boot = np.array([b[0] for b in boot])
+    return out | {
         "S1": S1.tolist(),
         "ST": ST.tolist(),
-        "S1_se": np.std([b[0] for b in boot], axis=0, ddof=1).tolist(),
+        "S1_se": S1_boot.std(axis=0, ddof=1).tolist(),
         "ST_se": np.std([b[1] for b in boot], axis=0, ddof=1).tolist(),
-        "blocks": int(len(z)),
-        "dropped_blocks": int((~complete).sum()),
+        "S1_sum": float(S1.sum()),
+        "S1_sum_se": float(S1_boot.sum(axis=1).std(ddof=1)),
     }
 
 
@@ -480,13 +676,23 @@ def _quantiles(x: np.ndarray, seed: int, resamples: int = BOOTSTRAP) -> dict | N
 
 
 def analyse_samples(
-    names, uncertainty: Uncertainty, rows: list[dict], samples: int, seed: int, limit_cycle_deg: float | None
+    names,
+    uncertainty: Uncertainty,
+    rows: list[dict],
+    samples: int,
+    seed: int,
+    limit_cycle_deg: float | None,
+    validity,
 ) -> dict:
-    """uncertainty.json: quantiles (with bootstrap standard errors) of the onset and of the beta amplitude at
-    the limit-cycle angle over the A sample, the probability of each regime (binomial standard error), the
-    count of each cause of a missing result over the A sample (:func:`evaluate_rows`; a sample may have two),
-    and the Sobol' indices of both quantities."""
+    """uncertainty.json: quantiles (with bootstrap standard errors) of the onset (over the samples of A that
+    have one, counted) and of the beta amplitude at the limit-cycle angle over the A sample, the probability
+    of each regime (binomial standard error), the count of each cause of a missing result over the A sample
+    (:func:`evaluate_rows`; a sample may have two), how many evaluations have their onset censored at either
+    end of the validity range ``validity`` = (alpha0_min, alpha0_max) (:func:`censored_onset`), and the Sobol'
+    indices (:func:`sobol_indices`, every block) of each of :data:`SOBOL_OUTPUTS`: the censored onset, and the
+    amplitude where every variant has one."""
     D = len(names)
+    lo, hi = (float(v) for v in validity)
     if D == 0:
         return {
             "samples": 0,
@@ -499,13 +705,18 @@ def analyse_samples(
             "quantiles": {"onset_deg": None, "beta_amp": None},
             "regime_probability": {},
             "causes": {},
-            "sobol": {"onset_deg": None, "beta_amp": None},
+            "censored_onset": {"validity_deg": [lo, hi], "at_alpha0_min": 0, "at_alpha0_max": 0},
+            "sobol": dict.fromkeys(SOBOL_OUTPUTS),
         }
     matrix = np.array([r["matrix"] for r in rows])
     A = [r for r, m in zip(rows, matrix) if m == "A"]
     n = len(A)
-    onset = np.array([np.nan if r["onset_deg"] is None else r["onset_deg"] for r in rows], dtype=float)
-    amp = np.array([np.nan if r["beta_amp"] is None else r["beta_amp"] for r in rows], dtype=float)
+
+    def column(key):
+        return np.array([np.nan if r[key] is None else r[key] for r in rows], dtype=float)
+
+    values = {key: column(key) for key in ("onset_deg", *SOBOL_OUTPUTS)}
+    onset, censored, amp = values["onset_deg"], values["onset_censored_deg"], values["beta_amp"]
     regimes = {k: sum(r["regime"] == k for r in A) for k in REGIMES}
     causes = {}
     for r in A:
@@ -513,12 +724,13 @@ def analyse_samples(
             if c != "-":
                 causes[c] = causes.get(c, 0) + 1
     probability = {k: {"p": c / n, "se": math.sqrt(c / n * (1 - c / n) / n)} for k, c in regimes.items()}
+    without = ~np.isfinite(onset)
     return {
         "samples": samples,
         "evaluations": len(rows),
         "seed": seed,
-        "method": "Saltelli design on a scrambled "
-        "Sobol' sequence (scipy.stats.qmc.Sobol); S1 by Saltelli 2010, ST by Jansen; bootstrap standard errors",
+        "method": "Saltelli design on a scrambled Sobol' sequence (scipy.stats.qmc.Sobol); S1 by Saltelli 2010, "
+        "ST by Jansen (the formulas of SALib.analyze.sobol) over every block; bootstrap standard errors",
         "uncertain": [{"name": nm, **uncertainty[nm]} for nm in names],
         "limit_cycle_deg": limit_cycle_deg,
         "quantiles": {
@@ -527,5 +739,10 @@ def analyse_samples(
         },
         "regime_probability": probability,
         "causes": causes,
-        "sobol": {"onset_deg": sobol_indices(onset, D, seed), "beta_amp": sobol_indices(amp, D, seed)},
+        "censored_onset": {
+            "validity_deg": [lo, hi],
+            "at_alpha0_min": int((without & (censored == lo)).sum()),
+            "at_alpha0_max": int((without & (censored == hi)).sum()),
+        },
+        "sobol": {key: sobol_indices(values[key], D, seed) for key in SOBOL_OUTPUTS},
     }
