@@ -10,6 +10,7 @@ the place to extend: a new angle key, path key or ordered pair needs one line.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import sys
@@ -228,10 +229,21 @@ def check_inputs(config: Mapping, sources: Sources, schema_path=SCHEMA) -> None:
         check(config, sources, ac)
 
 
+def _file_in_the_way(path: Path) -> Path | None:
+    """The file (not a folder) at ``path`` or at one of its parents, if any: what keeps ``path`` from being a
+    folder."""
+    for candidate in (path, *path.parents):
+        with contextlib.suppress(OSError):  # a parent this user cannot search: not a file found
+            if candidate.exists() and not candidate.is_dir():
+                return candidate
+    return None
+
+
 def check_cache_dir(path=None) -> Path:
     """The compile cache folder (``path``, default :func:`wingrock.numerics.codegen.default_cache_dir`),
-    created if missing; raise :class:`InputError` naming ``$WINGROCK_CACHE_DIR`` (or the default's
-    origin) if it cannot be a folder this user writes to, before a job needs it."""
+    created if missing; raise :class:`InputError` if it cannot be a folder this user writes to, before a job
+    needs it: one line naming ``$WINGROCK_CACHE_DIR`` (or the default's origin), the fix (remove the file in
+    the way, or set ``$WINGROCK_CACHE_DIR`` to another folder) and the folder with the system's reason."""
     from wingrock.numerics import codegen
 
     path = Path(path) if path is not None else codegen.default_cache_dir()
@@ -245,8 +257,12 @@ def check_cache_dir(path=None) -> Path:
         with tempfile.TemporaryFile(dir=path):
             pass
     except OSError as err:
+        blocker = _file_in_the_way(path)
+        fix = f"remove the file {blocker} or set" if blocker is not None else "make it writable or set"
         raise InputError(
-            where, "the compile cache must be a folder this user can write to", f"{path}: {err.strerror or err}"
+            where,
+            f"the compile cache must be a folder this user can write to; {fix} {codegen.CACHE_ENV} to another folder",
+            f"{path}: {err.strerror or err}",
         ) from None
     return path
 

@@ -16,7 +16,10 @@ may hold a damaged file (a full disk, a network file system, a killed writer). I
 unchecked: the first line of a generated module holds the SHA-256 of the lines below it, so
 :func:`compile_rhs` detects a damaged entry and writes it again, and :func:`load_rhs` imports an entry
 only if its bytes match the digest the build recorded (``code.json``), rewriting it from the recorded
-source otherwise.
+source otherwise. numba's own cache files of this project's functions (``.nbi`` index and ``.nbc`` data, of a
+generated field and of :mod:`wingrock.numerics.dop853`) are checked by loading them: after
+:func:`heal_numba_cache` a damaged one is removed and compiled again, with one warning, where numba itself
+would fail.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ from __future__ import annotations
 import ast
 import contextlib
 import functools
+import glob
 import hashlib
 import importlib.util
 import inspect
@@ -39,6 +43,8 @@ from pathlib import Path
 
 import numpy as np
 
+from wingrock.errors import one_line
+
 __all__ = [
     "SIGNATURE",
     "CACHE_ENV",
@@ -50,6 +56,7 @@ __all__ = [
     "default_cache_dir",
     "digest",
     "DamagedCodeError",
+    "heal_numba_cache",
 ]
 
 log = logging.getLogger(__name__)
@@ -291,8 +298,12 @@ def _write(path: Path, text: str, *, replace: bool = False) -> None:
             os.unlink(tmp)
 
 
+#: Prefix of the module name a generated field is imported under (numba's cached code re-imports it by name).
+_MODULE_PREFIX = "wingrock_rhs_"
+
+
 def _module_name(path: Path) -> str:
-    return f"wingrock_rhs_{path.stem.removeprefix('rhs_')}"
+    return f"{_MODULE_PREFIX}{path.stem.removeprefix('rhs_')}"
 
 
 def _import(path: Path):
@@ -303,8 +314,70 @@ def _import(path: Path):
         module = importlib.util.module_from_spec(spec)
         # numba's cached code re-imports its module by name when it is loaded
         sys.modules[name] = module
+        heal_numba_cache()  # before the module's eager compile loads numba's cache entry
         spec.loader.exec_module(module)
     return module
+
+
+def _ours(py_func) -> bool:
+    """Whether numba's cache entries of ``py_func`` are this project's: a function of :mod:`wingrock` or of a
+    generated field."""
+    module = getattr(py_func, "__module__", None) or ""
+    return module == "wingrock" or module.startswith(("wingrock.", _MODULE_PREFIX))
+
+
+#: Longest description of the error a damaged numba cache entry raised kept in its warning (pickle may quote
+#: a whole line of junk).
+_MAX_REASON = 160
+
+
+def _discard(cache, err: Exception) -> None:
+    """Remove the damaged entry of the numba ``cache`` (a ``FunctionCache``: one function's index file and its
+    data files), so that the compile that follows saves a new one, and log one warning naming it; if the files
+    cannot be removed, the function is compiled without the cache instead."""
+    entry = Path(cache.cache_path) / cache._impl.filename_base
+    files = [entry.with_name(f"{entry.name}.nbi"), *entry.parent.glob(f"{glob.escape(entry.name)}.*.nbc")]
+    try:
+        for file in files:
+            file.unlink(missing_ok=True)
+        outcome = "removed, compiling again"
+    except OSError as failed:
+        cache.disable()
+        outcome = f"not removed ({failed.strerror or failed}), compiling without the cache"
+    reason = one_line(f"{type(err).__name__}: {err}")
+    if len(reason) > _MAX_REASON:
+        reason = reason[: _MAX_REASON - 3] + "..."
+    log.warning("numba cache entry %s (.nbi, .nbc) is damaged (%s): %s", entry, reason, outcome)
+
+
+@functools.cache
+def heal_numba_cache() -> None:
+    """Make numba compile this project's functions again where their cache entry on disk is damaged.
+
+    numba treats a missing or stale cache entry as a miss, but a damaged one (an index ``.nbi`` or data
+    ``.nbc`` file cut short, emptied or overwritten, as a network file system or a disk error leaves it) makes
+    loading it raise (``ValueError: invalid literal for int() with base 10``, ``EOFError``,
+    ``pickle.UnpicklingError``, ...) and the compile fail. After this call, for a function of :mod:`wingrock`
+    or of a generated field, any error while loading its entry is a miss: the entry's files are removed
+    (:func:`_discard`, one warning naming them) and the function is compiled and saved again. Other modules'
+    numba caches behave as numba's own. Idempotent; imports numba, so it is called where numba is about to
+    compile (before a generated module is imported, in :mod:`wingrock.numerics.dop853`).
+    """
+    from numba.core.caching import FunctionCache
+
+    load = FunctionCache.load_overload
+
+    @functools.wraps(load)
+    def load_overload(self, sig, target_context):
+        if not _ours(self._py_func):
+            return load(self, sig, target_context)
+        try:
+            return load(self, sig, target_context)
+        except Exception as err:  # whatever a damaged file makes pickle or numba raise: a cache miss
+            _discard(self, err)
+            return None
+
+    FunctionCache.load_overload = load_overload
 
 
 def compile_rhs(states, exprs, params=(), cache_dir=None) -> RHS:

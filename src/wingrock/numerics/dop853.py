@@ -10,8 +10,9 @@ and _first_max do the same so that a NaN propagates (or not) as in scipy.
 :func:`integrate` is compiled once for every right-hand side (a first-class function argument of
 signature :data:`wingrock.numerics.codegen.SIGNATURE`) and cached on disk by numba once per machine: in the compile
 cache of :func:`wingrock.numerics.codegen.default_cache_dir`, in a folder named by a hash of this file, which every
-clone of the same version shares.  The port follows the scipy release :data:`SCIPY_VERSION`; another installed scipy gives
-a :class:`ScipyVersionWarning` on import.
+clone of the same version shares; a damaged entry there is compiled again
+(:func:`wingrock.numerics.codegen.heal_numba_cache`).  The port follows the scipy release :data:`SCIPY_VERSION`;
+another installed scipy gives a :class:`ScipyVersionWarning` on import.
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ from scipy.integrate._ivp.rk import MAX_FACTOR as _MAX_FACTOR
 from scipy.integrate._ivp.rk import MIN_FACTOR as _MIN_FACTOR
 from scipy.integrate._ivp.rk import SAFETY as _SAFETY
 
-from wingrock.numerics.codegen import SIGNATURE, default_cache_dir
+from wingrock.numerics.codegen import SIGNATURE, default_cache_dir, heal_numba_cache
 
 __all__ = [
     "SCIPY_VERSION",
@@ -97,6 +98,7 @@ class _MachineCacheLocator(_SourceFileBackedLocatorMixin, _CacheLocator):
 
 
 CacheImpl._locator_classes.insert(0, _MachineCacheLocator)
+heal_numba_cache()  # a damaged cache entry of the functions below is compiled again, not fatal
 
 # status codes of integrate
 RUNNING, FINISHED, LEFT_VALIDITY, TOO_SMALL_STEP, MAX_STEPS, NONFINITE = range(6)
