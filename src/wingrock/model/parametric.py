@@ -45,6 +45,7 @@ __all__ = [
     "ORDER",
     "ONSET_XTOL_DEG",
     "COMPLEX_STEP",
+    "eq8_frequencies_squared",
     "ParametricModel",
     "Onsets",
     "onsets",
@@ -108,6 +109,16 @@ def _kinematics(order: int, where: dict) -> np.ndarray:
         add(1, 4, i, 0, cos[i])
         add(1, 5, i, 0, -sin[i])
     return kin
+
+
+def eq8_frequencies_squared(alpha0_rad, P, index: dict, beta_column, pitch) -> tuple[np.ndarray, np.ndarray]:
+    """(omega1^2, Omega^2) of Eq. 8 (:meth:`ParametricModel.frequencies_squared`) from the column of beta in the
+    lateral block (..., 4) (the derivatives of beta', phi', p', r' with respect to beta) and dq'/dtheta
+    (``pitch``); ``index``: the numbers' positions in ``P``."""
+    gV = P[..., index["g"]] / P[..., index["V"]]
+    a = alpha0_rad
+    w2 = -(gV * np.cos(a) * beta_column[..., 1] + np.sin(a) * beta_column[..., 2] - np.cos(a) * beta_column[..., 3])
+    return w2, -pitch
 
 
 class ParametricModel:
@@ -312,9 +323,7 @@ class ParametricModel:
         P = self.nominal if P is None else np.asarray(P)
         a = np.asarray(alpha0_rad)
         J = self.jacobian(a, P) if J is None else J
-        gV = P[..., self.index["g"]] / P[..., self.index["V"]]
-        w2 = -(gV * np.cos(a) * J[..., 1, 0] + np.sin(a) * J[..., 3, 0] - np.cos(a) * J[..., 5, 0])
-        return w2, -J[..., 4, 2]
+        return eq8_frequencies_squared(a, P, self.index, J[..., LATERAL_Y_INDEX, 0], J[..., 4, 2])
 
     def dutch_roll_real(self, alpha0_rad, P=None, J=None) -> np.ndarray:
         """Re lambda_DR where the theory has a Dutch roll, nan elsewhere: where the lateral block has no

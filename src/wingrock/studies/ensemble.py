@@ -27,8 +27,9 @@ import math
 import numpy as np
 
 from wingrock.inputs.aircraft import SYMBOLS, Candidates
-from wingrock.model import parametric
+from wingrock.model import characteristic, parametric
 from wingrock.model.parametric import ParametricModel
+from wingrock.model.states import LATERAL_Y_INDEX
 from wingrock.paper.regime import N_SCAN
 
 __all__ = [
@@ -216,31 +217,65 @@ class _Linear:
         J = m.jacobian(a[..., None], E)  # (..., K + 1, 6, 6)
         self.J0 = J[..., 0, :, :]  # the linear terms of the candidates at zero
         self.D = J[..., 1:, :, :] - J[..., :1, :, :]  # one per linear term, at coefficient 1
+        # the entries of the characteristic-polynomial route: the lateral block and dq'/dtheta, as one matrix
+        # product over the terms
+        # product over the terms of the entries that depend on them (the moments' rows)
+        lateral = [6 * i + j for i in LATERAL_Y_INDEX for j in LATERAL_Y_INDEX]
+        entries = np.array([*lateral, 6 * 4 + 2])
+        D = self.D.reshape(self.D.shape[:-2] + (36,))[..., entries]  # (angles, K, 17)
+        self._J0_entries = np.moveaxis(self.J0.reshape(self.J0.shape[:-2] + (36,))[..., entries], -1, 0)
+        self._varying = np.flatnonzero(np.any(D != 0, axis=(0, 1)))
+        D = np.moveaxis(D[..., self._varying], -1, 0)  # (varying, angles, K)
+        self._D_entries = np.ascontiguousarray(D).reshape(-1, len(self.terms))
 
     def jacobian(self, C):
         """(members, ..., 6, 6) for the linear coefficients C (members, K) (angles as given to the constructor)."""
         return self.J0[None] + np.einsum("mk,...kij->m...ij", C, self.D)
 
+    def lateral(self, C) -> tuple[np.ndarray, np.ndarray]:
+        """(the lateral blocks (members, angles, 4, 4), dq'/dtheta (members, angles)) for the linear coefficients
+        C, one matrix product; each entry is contiguous in memory (the blocks are views of an entry-major array)."""
+        out = np.repeat(self._J0_entries[..., None], len(C), axis=-1)  # (17, angles, members)
+        out[self._varying] += (self._D_entries @ C.T).reshape((len(self._varying),) + out.shape[1:])
+        A = np.moveaxis(out[:16].reshape((4, 4) + out.shape[1:]), (0, 1), (-2, -1))
+        return np.swapaxes(A, 0, 1), out[16].T
 
-def scan_classes(ens: Ensemble, classes, crit: dict, batch: int = 2048) -> dict:
+
+def scan_classes(ens: Ensemble, classes, crit: dict, batch: int = 2048, *, route: str = "polynomial") -> dict:
     """The linear scan of each linear class (its representative member): the first up-crossing of Re lambda_DR in
-    the validity range (the onset, nan where none; refined to 1e-8 deg), the number of crossings, Re lambda_DR at
-    the stable and wing-rock angles, and whether the class passes the linear criteria."""
+    the validity range (the onset, nan where none), the number of crossings, Re lambda_DR at the stable and
+    wing-rock angles, and whether the class passes the linear criteria.
+
+    ``route="polynomial"``: the signs of Re lambda_DR on the scan from the characteristic polynomial
+    (:func:`wingrock.model.characteristic.dutch_roll_sign`, the eigenvalues where it cannot decide) and the onset
+    as the root of the Hurwitz determinant Delta_3 (:func:`_refine_hurwitz`); ``route="eigenvalues"``: the
+    Dutch-roll eigenvalues at every scan point and the onset as the root of Re lambda_DR (refined to 1e-8 deg),
+    the check. Both give the same crossings; Re lambda_DR at the stable and wing-rock angles is the eigenvalues'
+    in both."""
+    if route not in ("polynomial", "eigenvalues"):
+        raise ValueError(f"route must be 'polynomial' or 'eigenvalues', not {route!r}")
     m = ens.model
     classes = np.asarray(classes, dtype=np.int64)
     grid = np.linspace(*m.validity, N_SCAN)
     angles = np.radians(np.concatenate([grid, [crit["stable_deg"], crit["wing_rock_deg"]]]))
-    lin = _Linear(ens, angles)
-    a_full = angles[None, :]
+    if route == "polynomial":
+        lin, at = _Linear(ens, angles[:N_SCAN]), _Linear(ens, angles[N_SCAN:])
+    else:
+        lin = at = _Linear(ens, angles)
+    a_full = angles[None, :] if route == "eigenvalues" else angles[None, N_SCAN:]
     out = {k: np.full(len(classes), np.nan) for k in ("onset_deg", "re_stable", "re_wing_rock")}
     out["crossings"] = np.zeros(len(classes), dtype=int)
     for s in range(0, len(classes), batch):
         sl = slice(s, s + batch)
         P = ens.parameters(ens.class_choices(classes[sl]))
-        J = lin.jacobian(P[:, lin.terms])  # (b, angles, 6, 6)
-        real = m.dutch_roll_real(a_full, m.nominal, J)
+        C = P[:, lin.terms]
+        real = m.dutch_roll_real(a_full, m.nominal, at.jacobian(C))
         out["re_stable"][sl], out["re_wing_rock"][sl] = real[:, -2], real[:, -1]
-        r = real[:, :N_SCAN]
+        if route == "eigenvalues":
+            r = real[:, :N_SCAN]
+        else:
+            A, pitch = lin.lateral(C)
+            r, coef, decided = _dutch_roll_signs(m, np.radians(grid), A, pitch)
         fa, fb = r[:, :-1], r[:, 1:]
         ok = np.isfinite(fa) & np.isfinite(fb)
         up = ok & (fa < 0) & (fb >= 0)
@@ -249,13 +284,84 @@ def scan_classes(ens: Ensemble, classes, crit: dict, batch: int = 2048) -> dict:
         has = up.any(axis=1)
         first = np.argmax(up, axis=1)
         rows = np.flatnonzero(has)
-        if len(rows):
-            out["onset_deg"][s + rows] = _refine(m, P[rows], grid[first[rows]], grid[first[rows] + 1])
+        if not len(rows):
+            continue
+        lo, hi = grid[first[rows]], grid[first[rows] + 1]
+        if route == "eigenvalues":
+            out["onset_deg"][s + rows] = _refine(m, P[rows], lo, hi)
+        else:
+            ends = (rows, first[rows]), (rows, first[rows] + 1)
+            out["onset_deg"][s + rows] = _refine_hurwitz(
+                m, P[rows], lo, hi, coef[ends[0]], coef[ends[1]], decided[ends[0]] & decided[ends[1]]
+            )
     out["linear_consistent"] = (
         (np.abs(out["onset_deg"] - crit["onset_deg"]) <= crit["onset_tolerance_deg"] + 1e-6)
         & (out["re_stable"] < 0)
         & (out["re_wing_rock"] > 0)
     )
+    return out
+
+
+def _dutch_roll_signs(model, alpha0_rad, A, pitch, P=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(the sign of Re lambda_DR, +1 for Re >= 0, -1 below, nan without a Dutch roll (as
+    :meth:`~wingrock.model.parametric.ParametricModel.dutch_roll_real`), the coefficients of (H1), whether the
+    polynomial decided) at the angles ``alpha0_rad`` (scan points,) for lateral blocks ``A`` (rows, scan points,
+    4, 4): :func:`wingrock.model.characteristic.dutch_roll_sign`, and the Dutch-roll eigenvalues where it does
+    not decide. ``P``: the scalars (g, V) of Eq. 8, the model's nominal ones by default."""
+    P = model.nominal if P is None else P
+    a = np.broadcast_to(alpha0_rad, A.shape[:-2])
+    w2, W2 = parametric.eq8_frequencies_squared(a, P, model.index, A[..., 0], pitch)
+    coef = characteristic.coefficients(A)
+    sign = np.where((w2 > 0) & (W2 > 0), characteristic.dutch_roll_sign(coef), np.nan)
+    decided = sign != 0
+    if not decided.all():
+        lam = model.dutch_roll(None, P, J=_as_full(A[~decided])).real
+        sign[~decided] = np.where(np.isfinite(lam), np.where(lam >= 0, 1.0, -1.0), np.nan)
+    return sign, coef, decided
+
+
+def _as_full(A) -> np.ndarray:
+    """Lateral blocks (..., 4, 4) as Jacobians (..., 6, 6) with zero longitudinal rows and columns."""
+    J = np.zeros(A.shape[:-2] + (6, 6))
+    J[..., np.array(LATERAL_Y_INDEX)[:, None], np.array(LATERAL_Y_INDEX)[None, :]] = A
+    return J
+
+
+def _refine_hurwitz(model, P, lo, hi, coef_lo, coef_hi, decided) -> np.ndarray:
+    """The onset in [lo, hi] per row of P as the root of Delta_3 (Eq. H2 of :mod:`wingrock.model.characteristic`)
+        by :func:`wingrock.model.characteristic.illinois` to :data:`wingrock.model.parametric.ONSET_XTOL_DEG`, where
+        both ends were decided by the polynomial, Delta_3 changes sign between them and the root is the Dutch roll
+        on the imaginary axis (H4); the other rows (where another factor of Delta_3 changes sign as well, as where
+    the Dutch roll jumps from one complex pair to the other) as the sign change of Re lambda_DR by the
+    eigenvalues, by bisection."""
+
+    def delta_3(x, rows):
+        J = model.jacobian(np.radians(x), P[rows])
+        return characteristic.hurwitz(characteristic.coefficients(J[..., LATERAL_Y_INDEX, :][..., LATERAL_Y_INDEX]))[0]
+
+    f_lo, f_hi = characteristic.hurwitz(coef_lo)[0], characteristic.hurwitz(coef_hi)[0]
+    usable = decided & (np.sign(f_lo) * np.sign(f_hi) < 0)
+    out = np.full(len(P), np.nan)
+    idx = np.flatnonzero(usable)
+    if len(idx):
+        root = characteristic.illinois(
+            lambda x, rows: delta_3(x, idx[rows]), lo[idx], hi[idx], f_lo[idx], f_hi[idx], parametric.ONSET_XTOL_DEG
+        )
+        J = model.jacobian(np.radians(root), P[idx])
+        at_root = characteristic.coefficients(J[..., LATERAL_Y_INDEX, :][..., LATERAL_Y_INDEX])
+        good = characteristic.crossing_is_dutch_roll(at_root)
+        out[idx[good]] = root[good]
+        usable[idx[~good]] = False
+    if not usable.all():
+        rest = np.flatnonzero(~usable)
+
+        def real(x, rows):
+            return model.dutch_roll(np.radians(x), P[rest[rows]]).real
+
+        f_lo, f_hi = real(lo[rest], slice(None)), real(hi[rest], slice(None))
+        out[rest] = characteristic.illinois(
+            real, lo[rest], hi[rest], f_lo, f_hi, parametric.ONSET_XTOL_DEG, bisect=True
+        )
     return out
 
 

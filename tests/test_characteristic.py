@@ -1,0 +1,99 @@
+"""Tests of wingrock.model.characteristic: the coefficients of the lateral characteristic polynomial against sympy
+and numpy, Orlando's formula, and the polynomial route's signs and onsets against the Dutch-roll eigenvalues on
+every test aircraft and on random classes of the ensemble of readings."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from wingrock.inputs import aircraft
+from wingrock.model import characteristic, parametric
+from wingrock.model.states import LATERAL_Y_INDEX
+from wingrock.paper.regime import N_SCAN
+from wingrock.studies import ensemble
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER = ROOT / "data" / "generic_fighter.txt"
+AIRCRAFT = [(PAPER, "R1"), (PAPER, "R2")] + [(p, None) for p in sorted((ROOT / "tests" / "data").glob("*.txt"))]
+
+
+def test_the_coefficients_are_sympys_characteristic_polynomial():
+    import sympy as sp
+
+    M = sp.Matrix(4, 4, sp.symbols("m0:16"))
+    lam = sp.Symbol("s")
+    exact = sp.Poly(M.charpoly(lam).as_expr(), lam).all_coeffs()[1:]
+    got = characteristic.coefficients(np.array(M.tolist(), dtype=object))
+    assert all(sp.expand(g - e) == 0 for g, e in zip(got, exact))
+
+
+def test_the_coefficients_and_orlandos_formula_at_random_points():
+    A = np.random.default_rng(0).normal(size=(500, 4, 4))
+    a = characteristic.coefficients(A)
+    assert np.allclose(a[:, 0], -np.trace(A, axis1=1, axis2=2), rtol=1e-13, atol=1e-13)
+    assert np.allclose(a[:, 3], np.linalg.det(A), rtol=1e-12, atol=1e-12)
+    assert np.allclose(a, [np.poly(m)[1:] for m in A], rtol=1e-11, atol=1e-11)
+    lam = np.linalg.eigvals(A)
+    pairs = np.prod([lam[:, i] + lam[:, j] for i in range(4) for j in range(i + 1, 4)], axis=0)
+    assert np.allclose(characteristic.hurwitz(a)[0], pairs.real, rtol=1e-9, atol=1e-9)
+
+
+def _routes(model, P, grid):
+    """(eigenvalue signs, polynomial signs, eigenvalue crossings, polynomial onset) of one variant on ``grid``."""
+    a = np.radians(grid)
+    J = model.jacobian(a, P)
+    real = model.dutch_roll_real(a, P, J)
+    eig = np.where(np.isfinite(real), np.where(real >= 0, 1.0, -1.0), np.nan)
+    A = J[:, LATERAL_Y_INDEX][:, :, LATERAL_Y_INDEX]
+    sign, coef, decided = ensemble._dutch_roll_signs(model, a, A[None], J[None, :, 4, 2], P)
+    return eig, sign[0], coef[0], decided[0]
+
+
+@pytest.mark.parametrize("path, reading", AIRCRAFT, ids=lambda x: getattr(x, "stem", x))
+def test_every_test_aircraft_has_the_eigenvalue_routes_onsets_and_classification(path, reading):
+    model = parametric.ParametricModel.derive(aircraft.parse(path, reading), order=1)
+    P = model.nominal
+    grid = np.linspace(*model.validity, N_SCAN)
+    eig, sign, coef, decided = _routes(model, P, grid)
+    np.testing.assert_array_equal(sign, eig)  # the same signs, the same points without a Dutch roll
+    scan = parametric.onsets(model, P)
+    ups = np.flatnonzero((sign[:-1] < 0) & (sign[1:] >= 0))
+    downs = np.flatnonzero((sign[:-1] >= 0) & (sign[1:] < 0))
+    assert [c["direction"] for c in scan.crossings].count("up") == len(ups)
+    assert len(scan.crossings) == len(ups) + len(downs)
+    if len(ups):
+        i = ups[:1]
+        got = ensemble._refine_hurwitz(
+            model, P[None], grid[i], grid[i + 1], coef[i], coef[i + 1], decided[i] & decided[i + 1]
+        )
+        first = next(c["alpha0_deg"] for c in scan.crossings if c["direction"] == "up")
+        assert got[0] == pytest.approx(first, abs=1e-9)
+
+
+def test_ten_thousand_random_classes_have_the_eigenvalue_routes_onsets_and_classification():
+    cands = aircraft.candidates(PAPER)
+    ens = ensemble.Ensemble(cands, parametric.ParametricModel.derive(cands.union, order=1))
+    crit = ensemble.criteria({}, aircraft.parse(PAPER).stated)
+    classes = np.sort(np.random.default_rng(28).choice(ens.n_classes, size=10_000, replace=False))
+    new = ensemble.scan_classes(ens, classes, crit)
+    old = ensemble.scan_classes(ens, classes, crit, route="eigenvalues")
+    for key in ("crossings", "linear_consistent", "re_stable", "re_wing_rock"):
+        np.testing.assert_array_equal(new[key], old[key])
+    np.testing.assert_array_equal(np.isnan(new["onset_deg"]), np.isnan(old["onset_deg"]))
+    assert np.isfinite(new["onset_deg"]).sum() > 1000 and (old["crossings"] > 1).sum() > 10
+    # where the eigenvalue route's regula falsi stops short (the Dutch roll jumping between two complex pairs),
+    # brentq's root of one variant at a time decides
+    differ = np.flatnonzero(np.abs(new["onset_deg"] - old["onset_deg"]) > 1e-9)
+    assert len(differ) < 20
+    for k in differ:
+        P = ens.parameters(ens.class_choices(classes[[k]]))[0]
+        first = next(c["alpha0_deg"] for c in parametric.onsets(ens.model, P).crossings if c["direction"] == "up")
+        assert new["onset_deg"][k] == pytest.approx(first, abs=1e-9)
+
+
+def test_a_route_that_is_neither_is_refused():
+    cands = aircraft.candidates(PAPER)
+    ens = ensemble.Ensemble(cands)
+    with pytest.raises(ValueError, match="route"):
+        ensemble.scan_classes(ens, [0], {}, route="roots")
