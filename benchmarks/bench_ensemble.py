@@ -8,7 +8,9 @@ candidates (:mod:`wingrock.studies.ensemble`):
 
 * ``linear filter``: :func:`wingrock.studies.ensemble.scan_classes` on ``--classes`` linear classes (onset on the
   81-point scan, refined, and Re lambda_DR at the stable and wing-rock angles), per class and per member (a
-  class stands for all its members);
+  class stands for all its members), by the characteristic polynomial and, back to back on the same classes, by
+  the Dutch-roll eigenvalues (``route="eigenvalues"``), with the ratio of their CPU times and the largest
+  difference of their onsets;
 * ``full evaluation``: :func:`wingrock.studies.ensemble.evaluate_members` (exact onset, p1, regime, the fifth-order
   cycles at the wing-rock and limit-cycle angles) of ``--members`` members;
 * the estimate of the whole ensemble on one core: every class through the filter, plus the full evaluation of
@@ -51,6 +53,10 @@ def main(argv=None):
     t = time.process_time()
     scan = ensemble.scan_classes(ens, classes, crit)
     linear = time.process_time() - t
+    t = time.process_time()
+    check = ensemble.scan_classes(ens, classes, crit, route="eigenvalues")
+    eigen = time.process_time() - t
+    onsets_differ = float(np.nanmax(np.abs(scan["onset_deg"] - check["onset_deg"]), initial=0.0))
     sizes = ens.class_sizes()
     members = ens.choices(rng.choice(ens.size, size=args.members, replace=False))
     t = time.process_time()
@@ -65,6 +71,10 @@ def main(argv=None):
         "derive_s": derive,
         "linear_classes_per_s": len(classes) / linear,
         "linear_members_per_s": float(sizes[classes].sum()) / linear,
+        "linear_s": linear,
+        "linear_eigenvalues_s": eigen,
+        "linear_ratio": eigen / linear,
+        "linear_onsets_largest_difference_deg": onsets_differ,
         "full_members_per_s": len(members) / full,
         "fraction_passing_linear_filter": passed,
         "whole_ensemble_one_core_s": estimate,
@@ -73,6 +83,10 @@ def main(argv=None):
     print(f"| derive the union's model | {derive:.1f} s |")
     print(
         f"| linear filter | {out['linear_classes_per_s']:.0f} classes/s = {out['linear_members_per_s']:.0f} members/s |"
+    )
+    print(
+        f"| linear filter, eigenvalue route (same {len(classes)} classes) | {eigen:.2f} s against {linear:.2f} s: "
+        f"{eigen / linear:.1f}x; onsets differ by at most {onsets_differ:.1e} deg |"
     )
     print(f"| full evaluation | {out['full_members_per_s']:.1f} members/s |")
     print(f"| whole ensemble ({ens.size} members), one core | about {estimate:.0f} s |")
