@@ -78,8 +78,13 @@ def test_ten_thousand_random_classes_have_the_eigenvalue_routes_onsets_and_class
     classes = np.sort(np.random.default_rng(28).choice(ens.n_classes, size=10_000, replace=False))
     new = ensemble.scan_classes(ens, classes, crit)
     old = ensemble.scan_classes(ens, classes, crit, route="eigenvalues")
-    for key in ("crossings", "linear_consistent", "re_stable", "re_wing_rock"):
+    for key in ("crossings", "linear_consistent"):
         np.testing.assert_array_equal(new[key], old[key])
+    # Re lambda_DR at the two angles: the same lateral blocks summed in another order, so equal to the rounding of
+    # eigenvalues of size about 5 rad/s, on either side of zero alike
+    for key in ("re_stable", "re_wing_rock"):
+        np.testing.assert_allclose(new[key], old[key], rtol=0, atol=1e-12)
+        np.testing.assert_array_equal(np.sign(new[key]), np.sign(old[key]))
     np.testing.assert_array_equal(np.isnan(new["onset_deg"]), np.isnan(old["onset_deg"]))
     assert np.isfinite(new["onset_deg"]).sum() > 1000 and (old["crossings"] > 1).sum() > 10
     # where the eigenvalue route's regula falsi stops short (the Dutch roll jumping between two complex pairs),
@@ -97,3 +102,27 @@ def test_a_route_that_is_neither_is_refused():
     ens = ensemble.Ensemble(cands)
     with pytest.raises(ValueError, match="route"):
         ensemble.scan_classes(ens, [0], {}, route="roots")
+
+
+def test_the_sign_of_delta_3_alone_is_the_eigenvalues_where_it_decides():
+    A = np.random.default_rng(1).normal(size=(20_000, 4, 4))
+    a = characteristic.coefficients(A)
+    sign = characteristic.one_pair_sign(a)
+    lam = np.linalg.eigvals(A[sign != 0])
+    assert (sign != 0).sum() > 500 and (sign == 1).any() and (sign == -1).any()
+    assert np.all((np.abs(lam.imag) > 1e-9).sum(axis=1) == 2)  # exactly one complex pair
+    pair = np.take_along_axis(lam, np.argmax(lam.imag, axis=1)[:, None], axis=1)[:, 0]
+    np.testing.assert_array_equal(sign[sign != 0], np.where(pair.real >= 0, 1.0, -1.0))
+
+
+def test_newton_kept_in_the_bracket_finds_the_roots():
+    lo, hi = np.array([0.0, 1.0, -2.0]), np.array([2.0, 3.0, 0.5])
+    roots = np.array([np.sqrt(2), 1.0 + 1e-13, -1.9])
+
+    def f(x, rows):
+        r = roots[rows]
+        return (x - r) ** 3 + (x - r), 3 * (x - r) ** 2 + 1, x[:, None]
+
+    got, last = characteristic.newton(f, lo, hi, f(lo, slice(None))[0], f(hi, slice(None))[0], 1e-12)
+    np.testing.assert_allclose(got, roots, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(last[:, 0], roots, rtol=0, atol=1e-9)

@@ -34,8 +34,10 @@ Beyond the case of stable roll and spiral modes, the real factorisation of the q
 modes. The correspondence with the eigenvalue route is exact by construction: where every choice of that
 factorisation clears rounding by :data:`CERTAIN_RTOL`, the polynomial decides; at the few points where one does
 not (a point within rounding of a sign change, of a coalescence of roots, of a tie in imaginary part) the
-eigenvalues decide. Onsets are the sign changes of Re lambda_DR on the scan, refined as the roots of Delta_3
-(:func:`illinois`) where the bracket and the root satisfy (H4), by the eigenvalues elsewhere.
+eigenvalues decide. Where a1..a4 > 0 and the quartic has exactly one complex pair, the sign of Delta_3 alone
+decides (:func:`one_pair_sign`) and the factorisation is not computed. Onsets are the sign changes of
+Re lambda_DR on the scan, refined as the roots of Delta_3 (:func:`newton`) where the bracket and the root
+satisfy (H4), by the eigenvalues elsewhere (:func:`illinois`).
 """
 
 from __future__ import annotations
@@ -47,9 +49,11 @@ __all__ = [
     "coefficients",
     "hurwitz",
     "resolvent_root",
+    "one_pair_sign",
     "dutch_roll_sign",
     "crossing_is_dutch_roll",
     "illinois",
+    "newton",
 ]
 
 #: Relative margin (to the sum of the absolute values of its terms) by which the discriminant and Delta_3 must
@@ -100,12 +104,16 @@ def resolvent_root(a) -> np.ndarray:
     b, c, d = -2 * a2, a2 * a2 + a1 * a3 - 4 * a4, -hurwitz(a)[0]
     p, q = c - b * b / 3, 2 * b**3 / 27 - b * c / 3 + d  # u = v - b / 3: v^3 + p v + q = 0
     D = (q / 2) ** 2 + (p / 3) ** 3
+    one = D > 0
+    v = np.empty_like(D)
     with np.errstate(invalid="ignore", divide="ignore"):
-        one = np.cbrt(-q / 2 + np.sqrt(D)) + np.cbrt(-q / 2 - np.sqrt(D))
-        r = np.sqrt(np.maximum(-p / 3, 0.0))
-        theta = np.arccos(np.clip(-q / 2 / r**3, -1.0, 1.0))
-        three = 2 * r * np.cos((theta + 2 * np.pi) / 3)  # the smallest of the three
-    u = np.where(D > 0, one, three) - b / 3
+        q1, root = q[one], np.sqrt(D[one])
+        v[one] = np.cbrt(-q1 / 2 + root) + np.cbrt(-q1 / 2 - root)
+        three = ~one
+        q3, r = q[three], np.sqrt(np.maximum(-p[three] / 3, 0.0))
+        theta = np.arccos(np.clip(-q3 / 2 / r**3, -1.0, 1.0))
+        v[three] = 2 * r * np.cos((theta + 2 * np.pi) / 3)  # the smallest of the three
+    u = v - b / 3
     for _ in range(2):
         value, slope = ((u + b) * u + c) * u + d, (3 * u + 2 * b) * u + c
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -120,6 +128,33 @@ def _simple(a, u) -> np.ndarray:
     a1, a2, a3, a4 = np.moveaxis(np.asarray(a, dtype=float), -1, 0)
     c = a2 * a2 + a1 * a3 - 4 * a4
     return np.abs((3 * u - 4 * a2) * u + c) > CERTAIN_RTOL * (3 * u * u + 4 * np.abs(a2 * u) + np.abs(c))
+
+
+def one_pair_sign(a) -> np.ndarray:
+    """The sign of Re lambda_DR by the sign of Delta_3 alone where that decides it: -sign Delta_3 where a1..a4 > 0
+    (no non-negative real root), the discriminant of the resolvent cubic (H5) is clearly negative (exactly one
+    complex pair, the Dutch roll) and Delta_3 clears zero by :data:`CERTAIN_RTOL` (the other two roots are
+    negative, so by (H3) Delta_3 has the sign of -Re lambda); 0 elsewhere. ``a``: coefficients (..., 4).
+
+    The resolvent's discriminant is -108 D with D = (q / 2)^2 + (p / 3)^3 of its depressed form (as in
+    :func:`resolvent_root`); D must clear zero by :data:`CERTAIN_RTOL` against the same sum with every term of p
+    and q taken by its absolute value."""
+    a1, a2, a3, a4 = np.moveaxis(np.asarray(a, dtype=float), -1, 0)
+    d3, d3_scale = hurwitz(a)
+    c, c_scale = a2 * a2 + a1 * a3 - 4 * a4, a2 * a2 + np.abs(a1 * a3) + 4 * np.abs(a4)
+    p, p_scale = c - 4 * a2 * a2 / 3, c_scale + 4 * a2 * a2 / 3  # b = -2 a2 of (H5)
+    q = -16 * a2**3 / 27 + 2 * a2 * c / 3 - d3
+    q_scale = 16 * np.abs(a2) ** 3 / 27 + 2 * np.abs(a2) * c_scale / 3 + d3_scale
+    D = (q / 2) ** 2 + (p / 3) ** 3
+    decides = (
+        (a1 > 0)
+        & (a2 > 0)
+        & (a3 > 0)
+        & (a4 > 0)
+        & (D > CERTAIN_RTOL * ((q_scale / 2) ** 2 + (p_scale / 3) ** 3))
+        & (np.abs(d3) > CERTAIN_RTOL * d3_scale)
+    )
+    return np.where(decides, np.where(d3 < 0, 1.0, -1.0), 0.0)
 
 
 def dutch_roll_sign(a) -> np.ndarray:
@@ -141,8 +176,18 @@ def dutch_roll_sign(a) -> np.ndarray:
     polynomial decides where every one of these choices clears rounding by :data:`CERTAIN_RTOL` (a simple
     resolvent root, distinct S_k, each factor clearly real or complex, distinct imaginary parts, S of the Dutch
     roll clear of zero) and the factors give back a1..a4 to that margin. Where the two real roots are negative
-    this is the sign of -Delta_3 (H3); where a complex pair crosses the imaginary axis it is the condition (H4)."""
+    this is the sign of -Delta_3 (H3); where a complex pair crosses the imaginary axis it is the condition (H4).
+    Where :func:`one_pair_sign` decides, its sign is taken and the factorisation is not computed."""
     a = np.asarray(a, dtype=float)
+    sign = one_pair_sign(a)
+    rest = sign == 0
+    if rest.any():
+        sign[rest] = _factored_sign(a[rest])
+    return sign
+
+
+def _factored_sign(a) -> np.ndarray:
+    """:func:`dutch_roll_sign` by the real factorisation (H6) alone, for coefficients (..., 4)."""
     a1, a2, a3, a4 = np.moveaxis(a, -1, 0)
     u = resolvent_root(a)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
@@ -210,3 +255,36 @@ def illinois(f, lo, hi, f_lo, f_hi, xtol: float, iterations: int = 100, *, bisec
         x[i] = new
         active = i[~converged]
     return x
+
+
+def newton(f, lo, hi, f_lo, f_hi, xtol: float, iterations: int = 100) -> tuple[np.ndarray, np.ndarray]:
+    """Roots of ``f`` in the brackets [lo, hi] (f_lo, f_hi of opposite signs), vectorised: Newton's method kept
+    in the bracket, from its regula-falsi point, each bracket until its step is below ``xtol``; a step that would
+    leave the bracket (or a zero or non-finite slope) bisects it instead. ``f(x, rows)`` gives (the values, their
+    slopes, whatever else the caller keeps of the last evaluation) at ``x`` for the brackets ``rows``.
+    Returns (the roots, the rows' last extras stacked in row order)."""
+    a, b = np.array(lo, dtype=float), np.array(hi, dtype=float)
+    fa = np.array(f_lo, dtype=float)
+    x = b - np.asarray(f_hi) * (b - a) / (np.asarray(f_hi) - fa)
+    x = np.where(np.isfinite(x) & (x > np.minimum(a, b)) & (x < np.maximum(a, b)), x, (a + b) / 2)
+    extra = None
+    active = np.arange(len(x))
+    for _ in range(iterations):
+        if not len(active):
+            break
+        i = active
+        fx, slope, more = f(x[i], i)
+        if extra is None:
+            extra = np.zeros((len(x),) + more.shape[1:], dtype=more.dtype)
+        extra[i] = more
+        same = np.sign(fx) == np.sign(fa[i])
+        a[i], fa[i] = np.where(same, x[i], a[i]), np.where(same, fx, fa[i])
+        b[i] = np.where(same, b[i], x[i])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            new = x[i] - fx / slope
+        converged = (np.abs(new - x[i]) < xtol) | (fx == 0)
+        inside = np.isfinite(new) & (new > np.minimum(a[i], b[i])) & (new < np.maximum(a[i], b[i]))
+        new = np.where(inside | converged, new, (a[i] + b[i]) / 2)
+        x[i] = np.where(fx == 0, x[i], new)
+        active = i[~converged]
+    return x, extra

@@ -67,6 +67,9 @@ CRITERIA = {
 _STATED_KEY = {"amplitudes_deg": "limit_cycle_deg"}
 _STATES = tuple(s for s in SYMBOLS if s != "a0")
 _REFINE_XTOL_DEG = 1e-8
+#: Classes per vectorised step of :func:`scan_classes` by route: the polynomial route's arrays are a few entries
+#: per scan point, so it takes larger steps (fewer calls, the same memory as the eigenvalue route's Jacobians).
+_BATCH = {"polynomial": 8192, "eigenvalues": 2048}
 
 
 def criteria(configured: dict, stated: dict) -> dict:
@@ -225,6 +228,7 @@ class _Linear:
         D = self.D.reshape(self.D.shape[:-2] + (36,))[..., entries]  # (angles, K, 17)
         self._J0_entries = np.moveaxis(self.J0.reshape(self.J0.shape[:-2] + (36,))[..., entries], -1, 0)
         self._varying = np.flatnonzero(np.any(D != 0, axis=(0, 1)))
+        self._constant = np.setdiff1d(np.arange(len(entries)), self._varying)
         D = np.moveaxis(D[..., self._varying], -1, 0)  # (varying, angles, K)
         self._D_entries = np.ascontiguousarray(D).reshape(-1, len(self.terms))
 
@@ -235,25 +239,31 @@ class _Linear:
     def lateral(self, C) -> tuple[np.ndarray, np.ndarray]:
         """(the lateral blocks (members, angles, 4, 4), dq'/dtheta (members, angles)) for the linear coefficients
         C, one matrix product; each entry is contiguous in memory (the blocks are views of an entry-major array)."""
-        out = np.repeat(self._J0_entries[..., None], len(C), axis=-1)  # (17, angles, members)
-        out[self._varying] += (self._D_entries @ C.T).reshape((len(self._varying),) + out.shape[1:])
+        out = np.empty(self._J0_entries.shape + (len(C),))  # (17, angles, members)
+        out[self._constant] = self._J0_entries[self._constant, ..., None]
+        varying = (self._D_entries @ C.T).reshape((len(self._varying),) + out.shape[1:])
+        varying += self._J0_entries[self._varying, ..., None]
+        out[self._varying] = varying
         A = np.moveaxis(out[:16].reshape((4, 4) + out.shape[1:]), (0, 1), (-2, -1))
         return np.swapaxes(A, 0, 1), out[16].T
 
 
-def scan_classes(ens: Ensemble, classes, crit: dict, batch: int = 2048, *, route: str = "polynomial") -> dict:
+def scan_classes(ens: Ensemble, classes, crit: dict, batch: int | None = None, *, route: str = "polynomial") -> dict:
     """The linear scan of each linear class (its representative member): the first up-crossing of Re lambda_DR in
     the validity range (the onset, nan where none), the number of crossings, Re lambda_DR at the stable and
     wing-rock angles, and whether the class passes the linear criteria.
 
     ``route="polynomial"``: the signs of Re lambda_DR on the scan from the characteristic polynomial
-    (:func:`wingrock.model.characteristic.dutch_roll_sign`, the eigenvalues where it cannot decide) and the onset
-    as the root of the Hurwitz determinant Delta_3 (:func:`_refine_hurwitz`); ``route="eigenvalues"``: the
-    Dutch-roll eigenvalues at every scan point and the onset as the root of Re lambda_DR (refined to 1e-8 deg),
-    the check. Both give the same crossings; Re lambda_DR at the stable and wing-rock angles is the eigenvalues'
-    in both."""
-    if route not in ("polynomial", "eigenvalues"):
+    (:func:`wingrock.model.characteristic.dutch_roll_sign`, the eigenvalues where it cannot decide), the onset
+    as the root of the Hurwitz determinant Delta_3 (:func:`_refine_hurwitz`, once for the onsets of every batch)
+    and Re lambda_DR at the stable and wing-rock angles from the eigenvalues of the lateral blocks of
+    :meth:`_Linear.lateral`; ``route="eigenvalues"``: the Dutch-roll eigenvalues of the full Jacobians at every
+    scan point and the onset as the root of Re lambda_DR (refined to 1e-8 deg), the check. Both give the same
+    crossings; Re lambda_DR at the two angles agrees to rounding (the lateral blocks are the same sums of the
+    terms in another order). ``batch``: classes per vectorised step, :data:`_BATCH` of the route by default."""
+    if route not in _BATCH:
         raise ValueError(f"route must be 'polynomial' or 'eigenvalues', not {route!r}")
+    batch = _BATCH[route] if batch is None else batch
     m = ens.model
     classes = np.asarray(classes, dtype=np.int64)
     grid = np.linspace(*m.validity, N_SCAN)
@@ -262,20 +272,24 @@ def scan_classes(ens: Ensemble, classes, crit: dict, batch: int = 2048, *, route
         lin, at = _Linear(ens, angles[:N_SCAN]), _Linear(ens, angles[N_SCAN:])
     else:
         lin = at = _Linear(ens, angles)
-    a_full = angles[None, :] if route == "eigenvalues" else angles[None, N_SCAN:]
     out = {k: np.full(len(classes), np.nan) for k in ("onset_deg", "re_stable", "re_wing_rock")}
     out["crossings"] = np.zeros(len(classes), dtype=int)
+    pending = []  # the polynomial route's brackets of the onsets, refined together after the last batch
     for s in range(0, len(classes), batch):
         sl = slice(s, s + batch)
         P = ens.parameters(ens.class_choices(classes[sl]))
         C = P[:, lin.terms]
-        real = m.dutch_roll_real(a_full, m.nominal, at.jacobian(C))
-        out["re_stable"][sl], out["re_wing_rock"][sl] = real[:, -2], real[:, -1]
         if route == "eigenvalues":
+            real = m.dutch_roll_real(angles[None, :], m.nominal, at.jacobian(C))
             r = real[:, :N_SCAN]
         else:
+            A, pitch = at.lateral(C)
+            w2, W2 = parametric.eq8_frequencies_squared(angles[N_SCAN:], m.nominal, m.index, A[..., 0], pitch)
+            lam = m.dutch_roll(None, m.nominal, _as_full(A)).real
+            real = np.where((w2 > 0) & (W2 > 0), lam, np.nan)
             A, pitch = lin.lateral(C)
-            r, coef, decided = _dutch_roll_signs(m, np.radians(grid), A, pitch)
+            r, coef, decided = _dutch_roll_signs(m, angles[:N_SCAN], A, pitch)
+        out["re_stable"][sl], out["re_wing_rock"][sl] = real[:, -2], real[:, -1]
         fa, fb = r[:, :-1], r[:, 1:]
         ok = np.isfinite(fa) & np.isfinite(fb)
         up = ok & (fa < 0) & (fb >= 0)
@@ -291,9 +305,12 @@ def scan_classes(ens: Ensemble, classes, crit: dict, batch: int = 2048, *, route
             out["onset_deg"][s + rows] = _refine(m, P[rows], lo, hi)
         else:
             ends = (rows, first[rows]), (rows, first[rows] + 1)
-            out["onset_deg"][s + rows] = _refine_hurwitz(
-                m, P[rows], lo, hi, coef[ends[0]], coef[ends[1]], decided[ends[0]] & decided[ends[1]]
+            pending.append(
+                (s + rows, P[rows], lo, hi, coef[ends[0]], coef[ends[1]], decided[ends[0]] & decided[ends[1]])
             )
+    if pending:
+        where, *brackets = (np.concatenate(x) for x in zip(*pending))
+        out["onset_deg"][where] = _refine_hurwitz(m, *brackets)
     out["linear_consistent"] = (
         (np.abs(out["onset_deg"] - crit["onset_deg"]) <= crit["onset_tolerance_deg"] + 1e-6)
         & (out["re_stable"] < 0)
@@ -309,8 +326,7 @@ def _dutch_roll_signs(model, alpha0_rad, A, pitch, P=None) -> tuple[np.ndarray, 
     4, 4): :func:`wingrock.model.characteristic.dutch_roll_sign`, and the Dutch-roll eigenvalues where it does
     not decide. ``P``: the scalars (g, V) of Eq. 8, the model's nominal ones by default."""
     P = model.nominal if P is None else P
-    a = np.broadcast_to(alpha0_rad, A.shape[:-2])
-    w2, W2 = parametric.eq8_frequencies_squared(a, P, model.index, A[..., 0], pitch)
+    w2, W2 = parametric.eq8_frequencies_squared(alpha0_rad, P, model.index, A[..., 0], pitch)
     coef = characteristic.coefficients(A)
     sign = np.where((w2 > 0) & (W2 > 0), characteristic.dutch_roll_sign(coef), np.nan)
     decided = sign != 0
@@ -329,26 +345,27 @@ def _as_full(A) -> np.ndarray:
 
 def _refine_hurwitz(model, P, lo, hi, coef_lo, coef_hi, decided) -> np.ndarray:
     """The onset in [lo, hi] per row of P as the root of Delta_3 (Eq. H2 of :mod:`wingrock.model.characteristic`)
-        by :func:`wingrock.model.characteristic.illinois` to :data:`wingrock.model.parametric.ONSET_XTOL_DEG`, where
-        both ends were decided by the polynomial, Delta_3 changes sign between them and the root is the Dutch roll
-        on the imaginary axis (H4); the other rows (where another factor of Delta_3 changes sign as well, as where
-    the Dutch roll jumps from one complex pair to the other) as the sign change of Re lambda_DR by the
-    eigenvalues, by bisection."""
+    by :func:`wingrock.model.characteristic.newton` (the slope by a complex step in alpha0) to
+    :data:`wingrock.model.parametric.ONSET_XTOL_DEG`, where both ends were decided by the polynomial, Delta_3
+    changes sign between them and the root is the Dutch roll on the imaginary axis (H4); the other rows (where
+    another factor of Delta_3 changes sign as well, as where the Dutch roll jumps from one complex pair to the
+    other) as the sign change of Re lambda_DR by the eigenvalues, by bisection."""
+    step = parametric.COMPLEX_STEP
 
     def delta_3(x, rows):
-        J = model.jacobian(np.radians(x), P[rows])
-        return characteristic.hurwitz(characteristic.coefficients(J[..., LATERAL_Y_INDEX, :][..., LATERAL_Y_INDEX]))[0]
+        J = model.jacobian(np.radians(x) + 1j * step, P[idx[rows]])
+        coef = characteristic.coefficients(J[..., LATERAL_Y_INDEX, :][..., LATERAL_Y_INDEX])
+        d3 = characteristic.hurwitz(coef)[0]
+        return d3.real, d3.imag / step * (np.pi / 180), coef.real
 
     f_lo, f_hi = characteristic.hurwitz(coef_lo)[0], characteristic.hurwitz(coef_hi)[0]
     usable = decided & (np.sign(f_lo) * np.sign(f_hi) < 0)
     out = np.full(len(P), np.nan)
     idx = np.flatnonzero(usable)
     if len(idx):
-        root = characteristic.illinois(
-            lambda x, rows: delta_3(x, idx[rows]), lo[idx], hi[idx], f_lo[idx], f_hi[idx], parametric.ONSET_XTOL_DEG
+        root, at_root = characteristic.newton(
+            delta_3, lo[idx], hi[idx], f_lo[idx], f_hi[idx], parametric.ONSET_XTOL_DEG
         )
-        J = model.jacobian(np.radians(root), P[idx])
-        at_root = characteristic.coefficients(J[..., LATERAL_Y_INDEX, :][..., LATERAL_Y_INDEX])
         good = characteristic.crossing_is_dutch_roll(at_root)
         out[idx[good]] = root[good]
         usable[idx[~good]] = False
