@@ -459,6 +459,66 @@ CASES = [
         "--config readings=R1: config key 'readings': 'R1' is not of type 'array'",
         config=("readings=R1",),
     ),
+    # --- declared uncertainties against the plausible range (an open interval, so its bounds are outside) ------
+    _data(
+        "uncertainty_in_data_file_leaves_plausible_range",
+        "C_l:p[L4] = 10 % normal",
+        "C_l:p[L4] = 300 normal",
+        "the uncertainty of C_l:p[L4] (4 standard deviations) reaches [-1200.22, 1199.78], outside the plausible "
+        "range -1000 < C_l:p[L4] < 1000 (C_l:p[L4])",
+    ),
+    BadInput(
+        "config_study_uncertainty_leaves_plausible_range_above_only",
+        "{configfile}:4: config key 'study.uncertainty.parameters.rho': the uncertainty of rho (4 standard "
+        "deviations) reaches [0.325, 2.125], outside the plausible range 0.01 < rho < 2 (0.225 normal)",
+        configfile="study:\n  uncertainty:\n    parameters:\n      rho: 0.225 normal\n",
+    ),
+    BadInput(
+        "config_study_relative_uniform_uncertainty_leaves_plausible_range",
+        "{configfile}:4: config key 'study.uncertainty.parameters.V': the uncertainty of V (its interval) reaches "
+        "[-50, 250], outside the plausible range 1 < V < 1000 (150 % uniform)",
+        configfile="study:\n  uncertainty:\n    parameters:\n      V: 150 % uniform\n",
+    ),
+    BadInput(
+        "config_study_uncertainty_reaches_the_lower_bound",
+        "{configfile}:4: config key 'study.uncertainty.parameters.V': the uncertainty of V (its interval) reaches "
+        "[1, 199], outside the plausible range 1 < V < 1000 (99 uniform)",
+        configfile="study:\n  uncertainty:\n    parameters:\n      V: 99 uniform\n",
+    ),
+    BadInput(
+        "config_study_uncertainty_reaches_the_upper_bound",
+        "{configfile}:4: config key 'study.uncertainty.parameters.rho': the uncertainty of rho (its interval) "
+        "reaches [0.45, 2], outside the plausible range 0.01 < rho < 2 (0.775 uniform)",
+        configfile="study:\n  uncertainty:\n    parameters:\n      rho: 0.775 uniform\n",
+    ),
+    BadInput(
+        "config_study_unknown_number_nothing_close",
+        "{configfile}:3: config key 'study.map.parameter': 'qqqq' is not a number of "
+        f"{SHIPPED}, reading R1 (a scalar such as Ixx or V, or a term named <moment>:<monomial>[<id>]) (qqqq)",
+        configfile="study:\n  map:\n    parameter: qqqq\n",
+    ),
+    BadInput(
+        "config_study_number_of_another_reading",
+        "{configfile}:4: config key 'study.map.parameter': 'C_l:p[L4]' is not a number of "
+        f"{SHIPPED}, reading R2 (a scalar such as Ixx or V, or a term named <moment>:<monomial>[<id>]; did you mean "
+        "C_l:p[L3]?) (C_l:p[L4])",
+        configfile="reading: R2\nstudy:\n  map:\n    parameter: C_l:p[L4]\n",  # R1's term; R2 reads L4 as betadot
+    ),
+    # --- the value given last among those checked together is the one blamed -------------------------------
+    BadInput(
+        "cli_run_lengthened_to_too_many_samples",
+        "--config simulation={t_end_s: 20000}: config key 'simulation.t_end_s': t_end_s / dt_s must be at most "
+        "1e+07 output samples (20000 / 0.001 = 2e+07)",
+        configfile="simulation:\n  dt_s: 0.001\n",
+        config=("simulation={t_end_s: 20000}",),
+    ),
+    BadInput(
+        "cli_time_step_too_long_for_the_window",
+        "--config simulation={dt_s: 0.1}: config key 'simulation.dt_s': window_s / (store_every * dt_s) must be at "
+        "least 100 stored samples (10.0 / (2 * 0.1) = 50)",
+        configfile="simulation:\n  window_s: 10.0\n",
+        config=("simulation={dt_s: 0.1}",),
+    ),
 ]
 
 

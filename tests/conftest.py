@@ -26,8 +26,11 @@ def pytest_collection_modifyitems(session, config, items):
 
 
 def pytest_itemcollected(item):
-    """Start the builds a test needs as soon as it is collected, while pytest collects the other modules, unless
-    an option may still deselect it (builds.DESELECTING_OPTIONS): then they wait for the end of collection."""
+    """Mark a test that waits for a build ``build`` (so that ``-m "not build"`` runs the unit tests alone), and
+    start the builds it needs as soon as it is collected, while pytest collects the other modules, unless an
+    option may still deselect it (builds.DESELECTING_OPTIONS): then they wait for the end of collection."""
+    if builds.stage(getattr(item, "fixturenames", ())):
+        item.add_marker(pytest.mark.build)
     if not any(getattr(item.config.option, name, None) for name in builds.DESELECTING_OPTIONS):
         builds.start(getattr(item, "fixturenames", ()))
 

@@ -1,6 +1,10 @@
 """Checks at workflow start: the bad-input corpus, source attribution, command-line numbers, run_step."""
 
+import errno
 import logging
+import os
+import tempfile
+from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
@@ -11,8 +15,9 @@ from snakemake.utils import update_config
 
 from wingrock import pipeline
 from wingrock.errors import InputError
-from wingrock.inputs.checks import check_inputs
+from wingrock.inputs.checks import check_at_start, check_cache_dir, check_inputs
 from wingrock.inputs.config import Sources, coerce_numbers, load_schema
+from wingrock.numerics import codegen
 
 SCHEMA = load_schema(ROOT / "config" / "schema.yaml")
 
@@ -167,3 +172,130 @@ def test_the_schema_bounds_are_the_data_files_plausible_ranges():
         assert (bounds["minimum"], bounds["maximum"]) == RANGES[f"initial_{name}"]
     angle = SCHEMA["properties"]["cases_deg"]["items"]
     assert (angle["exclusiveMinimum"], angle["exclusiveMaximum"]) == RANGES["alpha0_min"] == RANGES["limit_cycle_deg"]
+
+
+def _workflow(items=(), configfiles=()):
+    """The attributes of Snakemake 9's ``workflow`` that :func:`check_at_start` reads, for config/config.yaml,
+    the files ``configfiles`` and the ``--config`` items ``items``: the merged configuration with the command
+    line's values as Snakemake passes them (strings inside lists), the Snakefile's and the command line's files."""
+    config = {}
+    for f in ("config/config.yaml", *configfiles):
+        update_config(config, yaml.safe_load((ROOT / f).read_text(encoding="utf-8")))
+    command_line = parse_config(list(items))
+    update_config(config, command_line)
+    settings = SimpleNamespace(configfiles=list(configfiles), config=command_line)
+    return SimpleNamespace(config=config, configfiles=[*configfiles, "config/config.yaml"], config_settings=settings)
+
+
+def test_check_at_start_types_command_line_numbers_in_place_and_creates_the_cache(tmp_path, monkeypatch):
+    """Good inputs pass; the list items Snakemake passes as strings become numbers in ``workflow.config`` itself
+    (the dict the rules read), and the compile cache folder exists afterwards."""
+    monkeypatch.setenv(codegen.CACHE_ENV, str(tmp_path / "cache" / "rhs"))
+    workflow = _workflow(["readings=[R1]", "cases_deg=[29.1,29.4]"])
+    config = workflow.config
+    assert config["cases_deg"] == ["29.1", "29.4"]
+    check_at_start(workflow)
+    assert workflow.config is config and config["cases_deg"] == [29.1, 29.4] and config["readings"] == ["R1"]
+    assert (tmp_path / "cache" / "rhs").is_dir()
+
+
+@pytest.mark.parametrize("bad", ["input", "cache"])
+def test_check_at_start_prints_the_one_line_and_exits_1(tmp_path, monkeypatch, capsys, bad):
+    """A bad input (an angle given on the command line outside the validity range) or a compile cache folder that
+    is a file: exactly its one line on stderr, nothing on stdout, exit status 1."""
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a folder")
+    monkeypatch.setenv(codegen.CACHE_ENV, str(blocker if bad == "cache" else tmp_path / "cache"))
+    items = ["cases_deg=[29.1,45]"] if bad == "input" else []
+    expected = {
+        "input": "--config cases_deg=[29.1,45]: config key 'cases_deg.1': 45 deg lies outside the validity range "
+        "[20, 40] deg declared in data/generic_fighter.txt",
+        "cache": f"environment variable {codegen.CACHE_ENV}: the compile cache must be a folder this user can write "
+        f"to; remove the file {blocker} or set {codegen.CACHE_ENV} to another folder ({blocker}: File exists)",
+    }[bad]
+    with pytest.raises(SystemExit) as stop:
+        check_at_start(_workflow(items))
+    assert stop.value.code == 1
+    assert capsys.readouterr() == ("", expected + "\n")
+
+
+def test_check_at_start_checks_against_the_schema_it_is_given(tmp_path, monkeypatch, capsys):
+    """With a schema whose t_end_s maximum (500) is below the shipped configuration's 600 s, the shipped inputs
+    are refused at config/config.yaml's line of t_end_s: the given schema, not the shipped one, is checked."""
+    monkeypatch.setenv(codegen.CACHE_ENV, str(tmp_path / "cache"))
+    shipped = (ROOT / "config" / "schema.yaml").read_text(encoding="utf-8")
+    old = "t_end_s: {type: number, minimum: 50, maximum: 100000}"
+    assert shipped.count(old) == 1
+    schema = tmp_path / "schema.yaml"
+    schema.write_text(shipped.replace(old, old.replace("100000", "500")), encoding="utf-8")
+    line = next(i for i, text in enumerate(Path("config/config.yaml").read_text().splitlines(), 1) if "t_end_s" in text)
+    with pytest.raises(SystemExit) as stop:
+        check_at_start(_workflow(), schema_path=schema)
+    assert stop.value.code == 1
+    err = capsys.readouterr().err
+    assert (
+        err == f"config/config.yaml:{line}: config key 'simulation.t_end_s': 600.0 is greater than the maximum of 500\n"
+    )
+
+
+def test_a_cache_folder_given_as_argument_is_the_one_checked_and_may_exist(tmp_path, monkeypatch):
+    """An explicit folder wins over $WINGROCK_CACHE_DIR; it is created, and a second check of the now existing
+    folder passes too (the cache is reused, not refused)."""
+    monkeypatch.setenv(codegen.CACHE_ENV, str(tmp_path / "from_env"))
+    given = tmp_path / "given" / "rhs"
+    assert check_cache_dir(given) == given and given.is_dir()
+    assert check_cache_dir(str(given)) == given
+    assert not (tmp_path / "from_env").exists()
+
+
+def test_a_cache_folder_this_user_cannot_write_to_is_refused(tmp_path, monkeypatch):
+    """An existing folder where no file can be created: the fix offered is to make it writable (no file is in the
+    way). The refusal is simulated at the file creation (root may write into any folder): a temporary file in
+    that folder fails with EACCES, anywhere else it is created."""
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    monkeypatch.setenv(codegen.CACHE_ENV, str(locked))
+    real = tempfile.TemporaryFile
+
+    def temporary_file(*args, dir=None, **kwargs):
+        if dir is not None and Path(dir) == locked:
+            raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), str(locked))
+        return real(*args, dir=dir, **kwargs)
+
+    monkeypatch.setattr(tempfile, "TemporaryFile", temporary_file)
+    with pytest.raises(InputError) as refused:
+        check_cache_dir()
+    assert str(refused.value) == (
+        f"environment variable {codegen.CACHE_ENV}: the compile cache must be a folder this user can write to; "
+        f"make it writable or set {codegen.CACHE_ENV} to another folder ({locked}: Permission denied)"
+    )
+
+
+def test_a_cache_folder_whose_name_is_too_long_is_refused_with_the_systems_reason(tmp_path, monkeypatch):
+    """A folder name longer than the file system allows (255 bytes): asking whether it is a file in the way fails
+    too (ENAMETOOLONG), which means no file is in the way; the line gives the system's reason."""
+    path = tmp_path / ("x" * 300) / "rhs"
+    monkeypatch.setenv(codegen.CACHE_ENV, str(path))
+    with pytest.raises(InputError) as refused:
+        check_cache_dir()
+    assert str(refused.value) == (
+        f"environment variable {codegen.CACHE_ENV}: the compile cache must be a folder this user can write to; "
+        f"make it writable or set {codegen.CACHE_ENV} to another folder ({path}: File name too long)"
+    )
+
+
+@pytest.mark.parametrize(
+    "items",
+    [
+        ["simulation={t_end_s: 100000}"],  # 100000 / 0.01: exactly MAX_SAMPLES output samples
+        ["simulation={window_s: 40.0, store_every: 40}"],  # 40 / (40 * 0.01): exactly MIN_WINDOW_SAMPLES stored
+        ["study={uncertainty: {parameters: {V: 60 uniform, rho: 1.2 % normal}}}"],  # [40, 160]; 1.225 +- 0.0588
+        ["readings=[R1]", "cases_deg=[20.0,40.0]"],  # the ends of the data file's validity range [20, 40] deg
+    ],
+    ids=["most_output_samples", "fewest_stored_samples", "uncertainties_inside", "validity_range_ends"],
+)
+def test_inputs_at_the_limits_pass(items):
+    """The simulation's sample limits and the validity range are inclusive; uncertainties that stay inside the
+    plausible range pass (V's uniform interval [40, 160] would leave it if it were taken as a normal's 4 standard
+    deviations, or doubled)."""
+    check_inputs(*snakemake_config(["--config", *items]))

@@ -491,3 +491,93 @@ def test_subcritical_fold_of_cycles_is_predicted(builds):
     assert fold["predicted_deg"]["third_order"] is None  # the cubic has no fold
     table = np.genfromtxt(builds["subcritical_fighter"] / "continuation/R1/orders.csv", delimiter=",", names=True)
     assert (table["leg"] == 1).any()  # the points past the fold, compared with the stable large cycle
+
+
+# The statements below are the sentences a reader of the summary gets, written out here as they should read
+# (not produced by classify), on scans built so that exactly one regime applies.
+GRID = np.linspace(20, 40, 21)
+UP30 = [{"alpha0_deg": 30.0, "direction": "up"}]
+RESULT_KEYS = {"regime", "statements", "onset_deg", "supercritical", "crossings", "no_dutch_roll_deg"}
+
+
+def test_classify_supercritical_says_a_stable_cycle_is_born():
+    mu_up = [{"alpha0_deg": 30.2, "direction": "up"}]
+    found = regime.classify(GRID, GRID - 30.0, UP30, mu_up, -0.5, (20, 40))
+    assert set(found) == RESULT_KEYS
+    assert found["regime"] == "supercritical" and found["onset_deg"] == 30.0 and found["supercritical"] is True
+    assert found["statements"] == [
+        "Supercritical Hopf bifurcation at 30.000 deg (p1 = -0.5 < 0): a stable wing-rock limit cycle is born at "
+        "the onset and grows with alpha0."
+    ]
+    assert found["crossings"] == {"eigenvalue": UP30, "mu": mu_up} and found["no_dutch_roll_deg"] == []
+
+
+def test_classify_subcritical_says_no_stable_wing_rock():
+    found = regime.classify(GRID, GRID - 30.0, UP30, UP30, 0.25, (20, 40))
+    assert found["regime"] == "subcritical" and found["onset_deg"] == 30.0 and found["supercritical"] is False
+    assert found["statements"] == [
+        "Subcritical Hopf bifurcation at 30.000 deg (p1 = +0.25 > 0): no stable small limit cycle is born. Above "
+        "the onset the motion grows out of the small-amplitude theory; below it an unstable limit cycle bounds the "
+        "disturbances that decay: no stable wing rock is predicted."
+    ]
+
+
+def test_classify_several_onsets_lists_every_crossing():
+    up_down = [{"alpha0_deg": 25.0, "direction": "up"}, {"alpha0_deg": 35.0, "direction": "down"}]
+    found = regime.classify(GRID, np.where((GRID > 25) & (GRID < 35), 0.1, -0.1), up_down, up_down, -1.0, (20, 40))
+    assert found["regime"] == "several_onsets" and found["onset_deg"] == 25.0
+    assert found["statements"] == [
+        "mu changes sign 2 times in [20, 40] deg: 25.000 deg (- to +); 35.000 deg (+ to -). Wing rock sets in and "
+        "dies out again; each crossing is a Hopf point of its own."
+    ]
+
+
+def test_classify_no_dutch_roll_names_single_angles_and_ranges():
+    real = np.where((GRID == 24.0) | (GRID >= 38.0), np.nan, -0.5)
+    found = regime.classify(GRID, list(real), [], [], None, (20, 40))
+    assert found["regime"] == "no_dutch_roll" and found["no_dutch_roll_deg"] == [[24.0, 24.0], [38.0, 40.0]]
+    assert found["onset_deg"] is None and found["supercritical"] is None
+    assert found["statements"] == [
+        "The lateral mode is not oscillatory at 24.0 deg, 38.0-40.0 deg (no oscillatory lateral eigenvalue, or "
+        "omega1^2 <= 0 in Eq. 8): there is no Dutch roll there, and the theory, which is built on the Dutch-roll "
+        "oscillation, does not apply."
+    ]
+
+
+@pytest.mark.parametrize(
+    ("real", "state"),
+    [
+        (0.2, "unstable throughout: the Dutch roll grows at every angle"),
+        (-0.2, "stable throughout: the Dutch roll is damped at every angle"),
+    ],
+)
+def test_classify_no_onset_of_a_scan_of_one_sign(real, state):
+    """A small positive Re(lambda) (below 1) is unstable, not stable."""
+    found = regime.classify(GRID, np.full(GRID.size, real), [], [], None, (20, 40))
+    assert found["regime"] == "no_onset" and found["onset_deg"] is None and found["supercritical"] is None
+    assert found["statements"] == [
+        "No wing-rock onset in the validity range [20, 40] deg: neither mu nor the real part of the Dutch-roll "
+        f"eigenvalue changes sign from - to +; the trim is {state}."
+    ]
+
+
+def test_classify_no_onset_of_a_dutch_roll_that_regains_its_damping():
+    down = [{"alpha0_deg": 30.0, "direction": "down"}]
+    found = regime.classify(GRID, 30.0 - GRID, down, down, None, (20, 40))
+    assert found["statements"] == [
+        "No wing-rock onset in the validity range [20, 40] deg: neither mu nor the real part of the Dutch-roll "
+        "eigenvalue changes sign from - to +; the trim is stable at the highest angles: the Dutch roll changes "
+        "stability only from unstable to stable with increasing alpha0."
+    ]
+
+
+def test_runs_and_longest_run():
+    """Index ranges of the runs of a flag sequence (a run at the end included), and the grid span of the
+    longest (the first of two equal ones)."""
+    flags = [True, True, False, True, True, True, False, True]
+    assert regime.runs(flags) == [(0, 2), (3, 6), (7, 8)]
+    assert regime.runs([False, False]) == [] and regime.runs([True]) == [(0, 1)]
+    grid = np.arange(8.0) * 2.0
+    assert regime.longest_run(grid, flags) == [6.0, 10.0]
+    assert regime.longest_run(grid, [True, True, False, True, True, False, False, False]) == [0.0, 2.0]
+    assert regime.longest_run(grid, [False] * 8) is None

@@ -88,7 +88,7 @@ def classify(grid, dutch_roll_real, eigenvalue_crossings, mu_crossings, p1_at_on
         elif finite.size and np.all(finite > 0):
             state = "unstable throughout: the Dutch roll grows at every angle"
         elif onset is None:
-            state = "the Dutch roll changes stability only from unstable to stable with increasing alpha0"
+            state = "stable at the highest angles: the Dutch roll changes stability only from unstable to stable with increasing alpha0"
         else:
             state = f"damped below {onset:.3f} deg and growing above it, by the Dutch-roll eigenvalue"
         which = (
