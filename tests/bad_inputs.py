@@ -29,6 +29,7 @@ class BadInput:
     data: Callable[[str], str] | None = None  # edit of the shipped data file
     configfile: str | None = None  # YAML text of a --configfile override
     config: tuple[str, ...] = ()  # --config key=value items
+    parsed: bool = True  # a data-file edit the parser refuses (False: the checks of the configured study do)
 
 
 def _line(old: str) -> int:
@@ -48,8 +49,8 @@ def _cut_after(old: str) -> Callable[[str], str]:
     return lambda text: text[: text.index(old) + len(old)]
 
 
-def _data(id, old, new, what, line=None):
-    return BadInput(id, f"{{data}}:{line or _line(old)}: {what}", data=_replace(old, new))
+def _data(id, old, new, what, line=None, parsed=True):
+    return BadInput(id, f"{{data}}:{line or _line(old)}: {what}", data=_replace(old, new), parsed=parsed)
 
 
 _C_n_LINE = '0.1            p                  -    *         "+ 0.1p"\n'
@@ -466,6 +467,7 @@ CASES = [
         "C_l:p[L4] = 300 normal",
         "the uncertainty of C_l:p[L4] (4 standard deviations) reaches [-1200.22, 1199.78], outside the plausible "
         "range -1000 < C_l:p[L4] < 1000 (C_l:p[L4])",
+        parsed=False,
     ),
     BadInput(
         "config_study_uncertainty_leaves_plausible_range_above_only",

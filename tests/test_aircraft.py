@@ -15,7 +15,7 @@ from wingrock.inputs import aircraft
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "generic_fighter.txt"
 CLEAN = aircraft.parse(DATA, "R1")
-DATA_CASES = [c for c in CASES if c.data is not None]
+DATA_CASES = [c for c in CASES if c.data is not None and c.parsed]
 
 
 def test_readings_share_terms_and_differ_where_the_note_says():

@@ -424,6 +424,9 @@ STATE, P, DERIVATIVE = [0.5, -0.25], [2.0], [-0.25, -0.975]
 def cached(tmp_path_factory):
     """FIELD compiled into a fresh cache folder (one numba compile): (field, folder, wall time of the call)."""
     folder = tmp_path_factory.mktemp("rhs_cache")
+    # A module of this key that the process imported before (another test module, an earlier pass of a mutation
+    # run) would be reused, and numba would write nothing into the new folder.
+    sys.modules.pop(f"wingrock_rhs_{codegen.cache_key(*FIELD)}", None)
     start = time.perf_counter()
     field = codegen.compile_rhs(*FIELD, cache_dir=folder)
     return field, folder, time.perf_counter() - start
