@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
-import re
+import os
 import subprocess
 import sys
 import time
@@ -29,7 +29,6 @@ TRIAGE = ROOT / "mutation" / "triage.toml"
 MUTMUT = [sys.executable, "-m", "mutmut"]
 #: mutmut's statuses of a mutant that no test killed.
 NOT_KILLED = ("survived", "no tests", "timeout", "suspicious", "segfault")
-_LINE = re.compile(r"^\s+(\S+): (.+)$")
 
 
 def function_of(name: str) -> str:
@@ -74,15 +73,26 @@ def _lines(text: str) -> list[str]:
     return [line.strip() for line in text.strip().splitlines()]
 
 
-def statuses() -> dict[str, str]:
-    """{mutant name: status} of mutmut's last run."""
-    out = subprocess.run([*MUTMUT, "results", "--all", "true"], cwd=ROOT, capture_output=True, text=True, check=True)
-    return {m.group(1): m.group(2) for m in map(_LINE.match, out.stdout.splitlines()) if m}
+def statuses() -> dict[str, tuple[str, Path]]:
+    """{mutant name: (status, mutated file)} of mutmut's last run, read in this process from mutmut's records."""
+    from mutmut.__main__ import status_by_exit_code
+    from mutmut.mutation.data import SourceFileMutationData
+    from mutmut.utils.file_utils import walk_mutatable_files
+
+    found = {}
+    for path in walk_mutatable_files():
+        data = SourceFileMutationData(path=path)
+        data.load()
+        for name, code in data.exit_code_by_key.items():
+            found[name] = (status_by_exit_code[code], path)
+    return found
 
 
-def diff_of(name: str) -> str:
-    """mutmut's diff of one mutant."""
-    return subprocess.run([*MUTMUT, "show", name], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+def diff_of(name: str, path: Path) -> str:
+    """mutmut's diff of one mutant of ``path``."""
+    from mutmut.mutation.diff_apply import get_diff_for_mutant
+
+    return get_diff_for_mutant(name, path=path)
 
 
 def main(argv=None) -> int:
@@ -94,7 +104,9 @@ def main(argv=None) -> int:
     if not args.triage:
         subprocess.run([*MUTMUT, "run"], cwd=ROOT, check=False)
     run_s = time.monotonic() - started
-    found = statuses()
+    os.chdir(ROOT)  # mutmut reads its configuration and records relative to the working folder
+    records = statuses()
+    found = {name: status for name, (status, _) in records.items()}
     if not found:
         sys.exit("mutation/run.py: no mutmut results: run without --triage first")
     counts = Counter(found.values())
@@ -102,7 +114,7 @@ def main(argv=None) -> int:
     for name, status in sorted(found.items()):
         if status not in NOT_KILLED:
             continue
-        diff = diff_of(name)
+        diff = diff_of(name, records[name][1])
         key = (function_of(name), *change_of(diff))
         if key in triage:
             used.add(key)

@@ -64,11 +64,17 @@ def test_every_test_aircraft_has_the_eigenvalue_routes_onsets_and_classification
     assert len(scan.crossings) == len(ups) + len(downs)
     if len(ups):
         i = ups[:1]
-        got = ensemble._refine_hurwitz(
-            model, P[None], grid[i], grid[i + 1], coef[i], coef[i + 1], decided[i] & decided[i + 1]
-        )
+        with pytest.MonkeyPatch.context() as mp:  # decided by the polynomial: the eigenvalues are not asked
+            mp.setattr(characteristic, "illinois", _refused)
+            got = ensemble._refine_hurwitz(
+                model, P[None], grid[i], grid[i + 1], coef[i], coef[i + 1], decided[i] & decided[i + 1]
+            )
         first = next(c["alpha0_deg"] for c in scan.crossings if c["direction"] == "up")
         assert got[0] == pytest.approx(first, abs=1e-9)
+
+
+def _refused(*args, **kwargs):
+    raise AssertionError("the eigenvalues' bisection was asked where the polynomial decides")
 
 
 def test_ten_thousand_random_classes_have_the_eigenvalue_routes_onsets_and_classification():
@@ -100,7 +106,7 @@ def test_ten_thousand_random_classes_have_the_eigenvalue_routes_onsets_and_class
 def test_a_route_that_is_neither_is_refused():
     cands = aircraft.candidates(PAPER)
     ens = ensemble.Ensemble(cands)
-    with pytest.raises(ValueError, match="route"):
+    with pytest.raises(ValueError, match="route must be 'polynomial' or 'eigenvalues', not 'roots'"):
         ensemble.scan_classes(ens, [0], {}, route="roots")
 
 
@@ -126,3 +132,125 @@ def test_newton_kept_in_the_bracket_finds_the_roots():
     got, last = characteristic.newton(f, lo, hi, f(lo, slice(None))[0], f(hi, slice(None))[0], 1e-12)
     np.testing.assert_allclose(got, roots, rtol=0, atol=1e-12)
     np.testing.assert_allclose(last[:, 0], roots, rtol=0, atol=1e-9)
+
+
+@pytest.fixture(scope="module")
+def paper_ensemble():
+    """The paper's ensemble of readings at order 1, its criteria and 600 random classes with their scan by the
+    eigenvalue route and each onset by brentq one variant at a time (the check every polynomial-route result below
+    is set against)."""
+    cands = aircraft.candidates(PAPER)
+    ens = ensemble.Ensemble(cands, parametric.ParametricModel.derive(cands.union, order=1))
+    crit = ensemble.criteria({}, aircraft.parse(PAPER).stated)
+    classes = np.sort(np.random.default_rng(5).choice(ens.n_classes, size=600, replace=False))
+    old = ensemble.scan_classes(ens, classes, crit, route="eigenvalues")
+    # where the eigenvalue route's regula falsi stops short (the Dutch roll jumping between two complex pairs),
+    # brentq's root of the one variant
+    for k in np.flatnonzero(np.isfinite(old["onset_deg"])):
+        P = ens.parameters(ens.class_choices(classes[[k]]))[0]
+        crossings = parametric.onsets(ens.model, P).crossings
+        old["onset_deg"][k] = next(c["alpha0_deg"] for c in crossings if c["direction"] == "up")
+    return ens, crit, classes, old
+
+
+def _same_scan(new, old):
+    for key in ("crossings", "linear_consistent"):
+        np.testing.assert_array_equal(new[key], old[key])
+    for key in ("re_stable", "re_wing_rock"):
+        np.testing.assert_allclose(new[key], old[key], rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(np.isnan(new["onset_deg"]), np.isnan(old["onset_deg"]))
+    ok = np.isfinite(old["onset_deg"])
+    np.testing.assert_allclose(new["onset_deg"][ok], old["onset_deg"][ok], rtol=0, atol=1e-9)
+
+
+def test_one_class_per_batch_is_the_scan_of_all_in_one(paper_ensemble):
+    """Batches that hold no onset (the first two classes have none) and batches that do, in any order."""
+    ens, crit, classes, old = paper_ensemble
+    none, some = np.flatnonzero(np.isnan(old["onset_deg"])), np.flatnonzero(np.isfinite(old["onset_deg"]))
+    assert len(none) > 2 and len(some) > 50
+    pick = np.concatenate([none[:2], some[:3], none[2:3], some[3:5]])
+    sub = {k: v[pick] for k, v in old.items()}
+    _same_scan(ensemble.scan_classes(ens, classes[pick], crit, batch=1), sub)
+    _same_scan(ensemble.scan_classes(ens, classes[pick], crit, route="eigenvalues", batch=3), sub)
+
+
+def test_each_branch_of_the_onsets_refinement_alone_gives_the_eigenvalue_routes_onsets(paper_ensemble, monkeypatch):
+    """Newton's method on Delta_3 where the polynomial decides both ends of the bracket, the eigenvalues'
+    bisection at the other rows: the polynomial made to decide at every other scan point only sends every
+    onset to the bisection (each bracket has one undecided end), and a crossing refused as not the Dutch roll's
+    sends it there too; the onsets stay the eigenvalue route's."""
+    ens, crit, classes, old = paper_ensemble
+    asked = []
+    illinois = characteristic.illinois
+
+    def spy(f, lo, *args, **kwargs):
+        asked.append(len(lo))
+        return illinois(f, lo, *args, **kwargs)
+
+    monkeypatch.setattr(characteristic, "illinois", spy)
+    n_onsets = int(np.isfinite(old["onset_deg"]).sum())
+    decides = characteristic.dutch_roll_sign
+
+    def every_other_point(a):
+        sign = decides(a)
+        sign[..., 1::2] = np.where(np.isnan(sign[..., 1::2]), np.nan, 0.0)
+        return sign
+
+    with monkeypatch.context() as mp:
+        mp.setattr(characteristic, "dutch_roll_sign", every_other_point)
+        _same_scan(ensemble.scan_classes(ens, classes, crit), old)
+    assert sum(asked) == n_onsets
+    asked.clear()
+    with monkeypatch.context() as mp:
+        mp.setattr(characteristic, "crossing_is_dutch_roll", lambda a: np.zeros(len(a), dtype=bool))
+        _same_scan(ensemble.scan_classes(ens, classes, crit), old)
+    assert sum(asked) == n_onsets
+    asked.clear()
+    _same_scan(ensemble.scan_classes(ens, classes, crit), old)
+    assert sum(asked) < n_onsets / 20  # as where the Dutch roll jumps between two complex pairs
+
+
+def test_the_signs_are_the_eigenvalues_on_random_jacobians_where_the_polynomial_decides_and_where_not(monkeypatch):
+    """Random Jacobians (omega1^2 and Omega^2 of either sign and of any size, one or two complex pairs), the
+    signs of Re lambda_DR by the polynomial, and by the eigenvalues where it is made not to decide at half the
+    points, against the eigenvalues of the full Jacobians (nan where the theory has no Dutch roll)."""
+    model = parametric.ParametricModel.derive(aircraft.parse(PAPER), order=1)
+    rng = np.random.default_rng(11)
+    a = np.radians(rng.uniform(10, 40, size=300))
+    J = rng.normal(size=(2, 300, 6, 6)) * rng.uniform(0.05, 3, size=(2, 300, 1, 1))
+    real = model.dutch_roll_real(a, model.nominal, J)
+    eig = np.where(np.isfinite(real), np.where(real >= 0, 1.0, -1.0), np.nan)
+    w2, W2 = model.frequencies_squared(a, model.nominal, J)
+    assert ((w2 > 0) & (w2 < 1)).sum() > 20 and ((W2 > 0) & (W2 < 1)).sum() > 20 and (w2 < 0).sum() > 20
+    assert (eig == 1).sum() > 20 and (eig == -1).sum() > 20 and np.isnan(eig).sum() > 100
+    A = J[..., LATERAL_Y_INDEX, :][..., LATERAL_Y_INDEX]
+    sign, coef, decided = ensemble._dutch_roll_signs(model, a, A, J[..., 4, 2])
+    np.testing.assert_array_equal(sign, eig)
+    np.testing.assert_allclose(coef, characteristic.coefficients(A), rtol=0, atol=0)
+    # g / V of Eq. 8 from the numbers given: a V of a tenth moves omega1^2 (and the points with a Dutch roll)
+    P = model.nominal.copy()
+    P[model.index["V"]] /= 10
+    real = model.dutch_roll_real(a, P, J)
+    slow = np.where(np.isfinite(real), np.where(real >= 0, 1.0, -1.0), np.nan)
+    assert (np.isnan(slow) != np.isnan(eig)).sum() > 5
+    np.testing.assert_array_equal(ensemble._dutch_roll_signs(model, a, A, J[..., 4, 2], P)[0], slow)
+    decides = characteristic.dutch_roll_sign
+    half = rng.random(size=(2, 300)) < 0.5
+    monkeypatch.setattr(characteristic, "dutch_roll_sign", lambda c: np.where(half, 0.0, decides(c)))
+    sign, _, decided = ensemble._dutch_roll_signs(model, a, A, J[..., 4, 2])
+    np.testing.assert_array_equal(decided, ~half | ~((w2 > 0) & (W2 > 0)))  # no Dutch roll: nothing to decide
+    np.testing.assert_array_equal(sign, eig)
+
+
+def test_the_slope_of_delta_3_is_its_central_difference():
+    model = parametric.ParametricModel.derive(aircraft.parse(PAPER), order=1)
+    P = np.repeat(model.nominal[None], 5, axis=0)
+    x = np.linspace(18.0, 32.0, 5)
+    d3, slope, coef = ensemble._delta_3(model, P, x)
+    A = model.jacobian(np.radians(x), P)[..., LATERAL_Y_INDEX, :][..., LATERAL_Y_INDEX]
+    np.testing.assert_allclose(coef, characteristic.coefficients(A), rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(d3, characteristic.hurwitz(characteristic.coefficients(A))[0], rtol=1e-12)
+    h = 1e-4
+    central = (ensemble._delta_3(model, P, x + h)[0] - ensemble._delta_3(model, P, x - h)[0]) / (2 * h)
+    np.testing.assert_allclose(slope, central, rtol=1e-6)
+    assert np.all(np.abs(slope) > 1e-3 * np.abs(d3).max() / 14)  # a slope that matters

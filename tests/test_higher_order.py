@@ -414,3 +414,159 @@ def test_convergence_finds_the_first_branch_point_beyond_the_radius():
     none = higher_order.convergence(forms, [24.0, 26.0])
     assert none["limit_deg"] is None and none["max_amplitude_over_radius"] is None
     assert none["radius_min"] is None and none["radius_max"] is None
+
+
+# --- order_amplitudes and theory_summary: which model, finder, leg and tolerance goes where -------------------
+
+
+def _beta_form(order, half_mu, radial):
+    """A NormalForm with beta = A cos(psi) (its half peak-to-peak is A) and F(u) = half_mu + sum radial[k-1] u^k."""
+    W = np.zeros((len(eom.Y), _basis(order).size), complex)
+    W[BETA, _column(order, 1, 0)] = W[BETA, _column(order, 0, 1)] = 0.5
+    return _nf(order, 2 * half_mu, 3.0, radial, W=W, index=BETA)
+
+
+class _Stand(higher_order.AircraftNormalForm):
+    """An aircraft's normal forms of one order (its amplitude, steady state and fold machinery) on chosen normal
+    forms: ``make(alpha0)`` (None: a refusal)."""
+
+    def __init__(self, order, make):
+        self.order, self.refusal, self._make = order, None, make
+
+    def normal_form(self, a):
+        return self._make(a)
+
+
+class _Paper:
+    """The paper's MTS stand-in: a cycle of beta amplitude (alpha0 - 30) / 100 above 30 deg, p1 = 0.7 at any
+    Hopf point and first Lyapunov coefficient 0.9; asked for a Hopf point of None, it fails the test."""
+
+    def steady(self, a):
+        from types import SimpleNamespace
+
+        return SimpleNamespace(limit_cycle=a > 30, beta_amp=(a - 30) / 100)
+
+    def parameters(self, hopf):
+        assert hopf is not None
+        return {"p1": 0.7}
+
+    def p1_lyapunov(self, hopf):
+        assert hopf is not None
+        return 0.9
+
+
+_TAIL = [0.3, -0.2, 0.05, 0.01, -0.003, 0.001]  # the fifteenth order's u^2 .. u^7 (none at the lower orders)
+
+
+def _supercritical(order):
+    """F = s - (order / 3) u for order < 15 (A = sqrt(3 s / order)), s - u / 2 + :data:`_TAIL` at 15 (cycles of
+    u up to 0.8, where its Pade approximant and its polynomial differ); s = (alpha0 - 30) / 10."""
+    if order == 15:
+        return _Stand(order, lambda a: _beta_form(order, (a - 30) / 10, [-0.5, *_TAIL]))
+    K = (order - 1) // 2
+    return _Stand(order, lambda a: _beta_form(order, (a - 30) / 10, [-order / 3] + [0.0] * (K - 1)))
+
+
+def _smallest_positive_root(coefficients):
+    roots = np.polynomial.Polynomial(coefficients).roots()
+    return min(r.real for r in roots if abs(r.imag) < 1e-12 and r.real > 0)
+
+
+def test_order_amplitudes_take_each_orders_cycle_the_paders_and_the_papers_with_their_legs():
+    """At 31..34 deg (s = 0.1 .. 0.4) each order's A = sqrt(3 s / order) (the fifteenth's the first root of its
+    polynomial F), the Pade entry the fifteenth order's Pade cycle (not its polynomial one), the paper's its
+    (alpha0 - 30) / 100; leg 1 (past a fold of a supercritical onset) and 29 deg (no cycle) are nan for all."""
+    models = {key: _supercritical(n) for key, n in higher_order.ORDERS.items()}
+    a = [31.0, 32.0, 33.0, 34.0, 29.0]
+    legs = [0, 0, 1, 0, 0]
+    out = higher_order.order_amplitudes(a, _Paper(), models, legs)
+    assert set(out) == {"paper", *higher_order.ORDERS, *higher_order.RESUMMATION}
+    s = (np.array(a) - 30) / 10
+    keep = np.array([True, True, False, True, False])
+    np.testing.assert_allclose(out["paper"], np.where(keep, (np.array(a) - 30) / 100, np.nan), rtol=1e-12)
+    for key, n in higher_order.ORDERS.items():
+        if n == 15:
+            want = [math.sqrt(_smallest_positive_root([x, -0.5, *_TAIL])) if x > 0 else np.nan for x in s]
+        else:
+            want = np.sqrt(np.clip(3 * s / n, 0, None))
+        np.testing.assert_allclose(out[key], np.where(keep, want, np.nan), rtol=1e-6, err_msg=key)
+    pade = models["fifteenth_order"].beta_amplitude(a, legs, finder=higher_order.pade_cycles)
+    np.testing.assert_allclose(out["pade"], pade, rtol=1e-12)
+    assert np.max(np.abs(out["pade"][keep] / out["fifteenth_order"][keep] - 1)) > 1e-3  # the finder shows
+    empty = higher_order.order_amplitudes([], _Paper(), models)
+    assert all(v.shape == (0,) and v.dtype == float for v in empty.values())
+
+
+def _subcritical(order, p1=0.5):
+    """F = s + p1 u - (order - 3) u^2 with s = (alpha0 - 30) / 5 (p1 > 0: subcritical below 30 deg): max F over
+    u > 0 is s + p1^2 / (4 (order - 3)), so the fold of cycles is at 30 - 5 p1^2 / (4 (order - 3)) from the fifth
+    order on; the third order (F = s + p1 u) has none."""
+    K = (order - 1) // 2
+    radial = [p1] if order == 3 else [p1, -(order - 3.0)] + [0.0] * (K - 2)
+    return _Stand(order, lambda a: _beta_form(order, (a - 30) / 5, radial))
+
+
+@pytest.fixture
+def no_budget(monkeypatch):
+    """The error budget (which needs the aircraft's Eq. 8) replaced by a record of the Hopf point it was asked at."""
+    from wingrock.paper import error_budget
+
+    monkeypatch.setattr(error_budget, "ingredients", lambda cubic, hopf: hopf)
+    monkeypatch.setattr(error_budget, "error_budget", lambda hopf: {"pieces_percent": {"asked_at": hopf}})
+
+
+def test_theory_summary_of_a_subcritical_onset_with_its_folds_ranges_and_p1(no_budget):
+    """Branch points 30 (the Hopf point: amplitude 0, so 0/0 and x/0 there, silently out of every range), 29.9 ..
+    29.6 with given amplitudes off the branch by 0, 2, 4 and 10 % (the ranges [29.9, 29.9], [29.8, 29.9],
+    [29.7, 29.9]; the amplitudes given are used, not the stand-ins' own); each order's fold against the
+    continuation's 29.5; p1 of the paper, of the third order (0.5) and Lyapunov's."""
+    import warnings
+
+    models = {key: _subcritical(n) for key, n in higher_order.ORDERS.items()}
+    a = np.array([30.0, 29.9, 29.8, 29.7, 29.6])
+    ref = np.array([0.0, 0.1, 0.2, 0.3, 0.4])
+    off = ref * np.array([1.0, 1.0, 1.02, 1.04, 1.1])
+    amplitudes = {key: off.copy() for key in ("paper", *higher_order.ORDERS, *higher_order.RESUMMATION)}
+    amplitudes["paper"][0] = 1e-3  # x / 0 at the Hopf point
+    amplitudes["pade"] = np.full(a.size, np.nan)  # no cycle
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        out = higher_order.theory_summary(
+            None, None, a, ref, 30.0, amplitudes, _Paper(), models, fold_limit_deg=20.0, continuation_fold_deg=29.5
+        )
+    ranges = {"within_1pct_deg": [29.9, 29.9], "within_3pct_deg": [29.8, 29.9], "within_5pct_deg": [29.7, 29.9]}
+    for key in ("paper", *higher_order.ORDERS):
+        assert out[key] == ranges, key
+    assert out["pade"] == dict.fromkeys(higher_order.TOLERANCES)
+    assert out["p1_hopf"] == {"paper_mts": 0.7, "exact": pytest.approx(0.5, rel=1e-12), "lyapunov": 0.9}
+    assert out["error_budget"] == {"asked_at": 30.0} and out["best_order"] == higher_order.BEST
+    fold = {key: None if n == 3 else 30 - 5 * 0.25 / (4 * (n - 3)) for key, n in higher_order.ORDERS.items()}
+    assert out["fold"]["continuation_deg"] == 29.5
+    assert out["fold"]["predicted_deg"] == {
+        k: None if v is None else pytest.approx(v, abs=1e-7) for k, v in fold.items()
+    }
+    assert out["fold"]["difference_deg"] == {
+        k: None if v is None else pytest.approx(v - 29.5, abs=1e-7) for k, v in fold.items()
+    }
+    without = higher_order.theory_summary(
+        None, None, a, ref, 30.0, amplitudes, _Paper(), models, fold_limit_deg=20.0, continuation_fold_deg=None
+    )
+    assert without["fold"]["difference_deg"] == dict.fromkeys(higher_order.ORDERS)
+    assert without["fold"]["predicted_deg"] == out["fold"]["predicted_deg"]
+    assert higher_order.theory_summary(None, None, a, ref, 30.0, amplitudes, _Paper(), models)["fold"] is None
+    assert out["convergence"]["order"] == 15 and out["convergence"]["limit_deg"] is None  # no u^3 on: no radius
+
+
+def test_theory_summary_has_no_fold_unless_p1_is_positive_and_nothing_of_the_hopf_point_without_one(no_budget):
+    """p1 = 0 exactly at the Hopf point (a Bautin point: not subcritical) and p1 < 0 give no fold entry; without a
+    Hopf point p1, the budget and the fold are None and the paper's p1 is not asked for."""
+    a, ref = np.array([30.1, 30.2]), np.array([0.1, 0.2])
+    amplitudes = {"paper": ref}
+    for p1 in (0.0, -0.5):
+        models = {key: _subcritical(n, p1=p1) for key, n in higher_order.ORDERS.items()}
+        out = higher_order.theory_summary(None, None, a, ref, 30.0, amplitudes, _Paper(), models, fold_limit_deg=20.0)
+        assert out["fold"] is None and out["p1_hopf"]["exact"] == pytest.approx(p1, abs=1e-15)
+    none = higher_order.theory_summary(None, None, a, ref, None, amplitudes, _Paper(), models, fold_limit_deg=20.0)
+    assert none["p1_hopf"] == {"paper_mts": None, "exact": None, "lyapunov": None}
+    assert none["error_budget"] is None and none["fold"] is None
+    assert none["paper"] == {k: [30.1, 30.2] for k in higher_order.TOLERANCES}

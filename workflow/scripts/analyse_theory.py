@@ -35,7 +35,7 @@ def main(sm):
     # one predictor from the derived amplitude equations and one Taylor expansion for every order serve every step
     predictor = predict.Predictor(ac, cubic, generated=read_json(sm.input.generated)["parameters"])
     forms = higher_order.normal_forms(ac)
-    amplitudes = higher_order.order_amplitudes(ac, cubic, a, predictor, forms, legs)
+    amplitudes = higher_order.order_amplitudes(a, predictor, forms, legs)
     lo, hi = ac.validity["alpha0_min"], ac.validity["alpha0_max"]
     side = (
         None

@@ -314,22 +314,13 @@ def branch_legs(branch_alpha_deg) -> np.ndarray:
     return legs
 
 
-def order_amplitudes(
-    ac: Aircraft,
-    cubic: eom.CubicModel,
-    alpha_deg,
-    predictor: Predictor | None = None,
-    models: dict | None = None,
-    legs=None,
-) -> dict[str, np.ndarray]:
-    """Predicted beta amplitude over ``alpha_deg`` of the paper's MTS ("paper"), of each of :data:`ORDERS` and
-    of :data:`RESUMMATION` (nan where a theory predicts no cycle there). ``legs`` (:func:`branch_legs`, default
-    all 0) selects the cycle born at the Hopf point or the one past the fold. ``predictor`` and ``models``
-    (:func:`normal_forms`) are built when not given."""
+def order_amplitudes(alpha_deg, predictor: Predictor, models: dict, legs=None) -> dict[str, np.ndarray]:
+    """Predicted beta amplitude over ``alpha_deg`` of the paper's MTS ("paper", ``predictor``), of each of
+    :data:`ORDERS` and of :data:`RESUMMATION` (``models``: :func:`normal_forms`; nan where a theory predicts no
+    cycle there). ``legs`` (:func:`branch_legs`, default all 0) selects the cycle born at the Hopf point or the one
+    past the fold."""
     a = np.asarray(alpha_deg, dtype=float)
     legs = np.zeros(a.size, dtype=int) if legs is None else np.asarray(legs, dtype=int)
-    predictor = predictor or Predictor(ac, cubic)
-    models = models or normal_forms(ac)
     out = {
         "paper": np.array(
             [np.nan if not s.limit_cycle or leg else s.beta_amp for s, leg in zip(map(predictor.steady, a), legs)]
@@ -409,7 +400,7 @@ def theory_summary(
     models = models or normal_forms(ac)
     a = np.asarray(branch_alpha_deg, dtype=float)
     reference = np.asarray(branch_beta_amp, dtype=float)
-    amplitudes = order_amplitudes(ac, cubic, a, predictor, models, legs) if amplitudes is None else amplitudes
+    amplitudes = order_amplitudes(a, predictor, models, legs) if amplitudes is None else amplitudes
     exact, budget, lyapunov, fold_entry = None, None, None, None
     if hopf_deg is not None:
         nf = models["third_order"].normal_form(hopf_deg)

@@ -283,10 +283,7 @@ def scan_classes(ens: Ensemble, classes, crit: dict, batch: int | None = None, *
             real = m.dutch_roll_real(angles[None, :], m.nominal, at.jacobian(C))
             r = real[:, :N_SCAN]
         else:
-            A, pitch = at.lateral(C)
-            w2, W2 = parametric.eq8_frequencies_squared(angles[N_SCAN:], m.nominal, m.index, A[..., 0], pitch)
-            lam = m.dutch_roll(None, m.nominal, _as_full(A)).real
-            real = np.where((w2 > 0) & (W2 > 0), lam, np.nan)
+            real = m.dutch_roll_real(angles[N_SCAN:], m.nominal, _as_full(*at.lateral(C)))
             A, pitch = lin.lateral(C)
             r, coef, decided = _dutch_roll_signs(m, angles[:N_SCAN], A, pitch)
         out["re_stable"][sl], out["re_wing_rock"][sl] = real[:, -2], real[:, -1]
@@ -336,11 +333,24 @@ def _dutch_roll_signs(model, alpha0_rad, A, pitch, P=None) -> tuple[np.ndarray, 
     return sign, coef, decided
 
 
-def _as_full(A) -> np.ndarray:
-    """Lateral blocks (..., 4, 4) as Jacobians (..., 6, 6) with zero longitudinal rows and columns."""
+def _as_full(A, pitch=None) -> np.ndarray:
+    """Lateral blocks (..., 4, 4) as Jacobians (..., 6, 6): the longitudinal rows and columns zero but for
+    dq'/dtheta (``pitch`` (...), the entry Omega^2 of Eq. 8 reads) where given."""
     J = np.zeros(A.shape[:-2] + (6, 6))
     J[..., np.array(LATERAL_Y_INDEX)[:, None], np.array(LATERAL_Y_INDEX)[None, :]] = A
+    if pitch is not None:
+        J[..., 4, 2] = pitch
     return J
+
+
+def _delta_3(model, P, alpha0_deg) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(Delta_3 (Eq. H2 of :mod:`wingrock.model.characteristic`), its slope d Delta_3 / d alpha0 per degree by a
+    complex step, the coefficients a1..a4) of the lateral blocks of the rows of ``P`` at ``alpha0_deg``."""
+    step = parametric.COMPLEX_STEP
+    J = model.jacobian(np.radians(alpha0_deg) + 1j * step, P)
+    coef = characteristic.coefficients(J[..., LATERAL_Y_INDEX, :][..., LATERAL_Y_INDEX])
+    d3 = characteristic.hurwitz(coef)[0]
+    return d3.real, d3.imag / step * (np.pi / 180), coef.real
 
 
 def _refine_hurwitz(model, P, lo, hi, coef_lo, coef_hi, decided) -> np.ndarray:
@@ -350,13 +360,9 @@ def _refine_hurwitz(model, P, lo, hi, coef_lo, coef_hi, decided) -> np.ndarray:
     changes sign between them and the root is the Dutch roll on the imaginary axis (H4); the other rows (where
     another factor of Delta_3 changes sign as well, as where the Dutch roll jumps from one complex pair to the
     other) as the sign change of Re lambda_DR by the eigenvalues, by bisection."""
-    step = parametric.COMPLEX_STEP
 
     def delta_3(x, rows):
-        J = model.jacobian(np.radians(x) + 1j * step, P[idx[rows]])
-        coef = characteristic.coefficients(J[..., LATERAL_Y_INDEX, :][..., LATERAL_Y_INDEX])
-        d3 = characteristic.hurwitz(coef)[0]
-        return d3.real, d3.imag / step * (np.pi / 180), coef.real
+        return _delta_3(model, P[idx[rows]], x)
 
     f_lo, f_hi = characteristic.hurwitz(coef_lo)[0], characteristic.hurwitz(coef_hi)[0]
     usable = decided & (np.sign(f_lo) * np.sign(f_hi) < 0)
