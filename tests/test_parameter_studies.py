@@ -642,10 +642,10 @@ def test_evaluate_rows_name_the_cause_of_each_missing_result(evaluated):
 
 
 def test_evaluate_rows_report_progress_every_tenth(evaluated):
-    """30 rows: progress at every third (30 // 10 = 3), counted from 1; 3 rows: at every one."""
+    """25 rows: progress at every second (25 // 10 = 2, a whole step), counted from 1; 3 rows: at every one."""
     calls = []
-    ps.evaluate_rows(evaluated, np.zeros((30, 2)), limit_cycle_deg=None, progress=lambda *a: calls.append(a))
-    assert calls == [("variant %d of %d", i + 1, 30) for i in range(0, 30, 3)]
+    ps.evaluate_rows(evaluated, np.zeros((25, 2)), limit_cycle_deg=None, progress=lambda *a: calls.append(a))
+    assert calls == [("variant %d of %d", i + 1, 25) for i in range(0, 25, 2)]
     calls.clear()
     ps.evaluate_rows(evaluated, np.zeros((3, 2)), limit_cycle_deg=None, progress=lambda *a: calls.append(a))
     assert [c[1] for c in calls] == [1, 2, 3]
@@ -716,7 +716,7 @@ def test_analyse_samples_counts_the_base_samples_and_censors_every_evaluation():
     assert (amp["q50"], amp["count"]) == (pytest.approx(0.025), 6)
     prob = out["regime_probability"]
     assert list(prob) == list(ps.REGIMES)
-    assert [prob[k]["p"] for k in ps.REGIMES] == [3 / 8, 3 / 8, 2 / 8, 0.0, 0.0]
+    assert [prob[k]["p"] for k in ps.REGIMES] == [3 / 8, 3 / 8, 2 / 8, 0.0, 0.0, 0.0]
     assert prob["no_onset"]["se"] == pytest.approx(math.sqrt(0.25 * 0.75 / 8), rel=1e-12)
     assert out["causes"] == {"refused_at_limit_cycle": 1, "no_onset": 2, "no_cycle": 1}
     assert out["censored_onset"] == {"validity_deg": [20.0, 40.0], "at_alpha0_min": 1, "at_alpha0_max": 2}

@@ -255,3 +255,20 @@ def test_a_margin_inside_the_range_is_the_largest_re_lambda_and_moves_with_the_n
     for name in ("C_l:p[L4]", "V"):
         j = model.index[name]
         assert s["margin"][j] == pytest.approx(_central(margin, shifted, j, h=1e-4), rel=2e-3), name
+
+
+def test_a_variant_whose_reduction_refuses_at_the_onset_is_undecided(paper, monkeypatch):
+    _, model = paper
+    """The reduction refusing at the onset leaves p1 unknown: the regime is undecided (not supercritical, as a p1
+    of 0 taken in its place would say), the onset and its slope stay, and ``refused`` names the angle and reason."""
+    nominal = parametric.evaluate(model, fifth=False)
+    monkeypatch.setattr(parametric, "try_reduction", lambda *args, **kwargs: (None, "the centre manifold is singular"))
+    got = parametric.evaluate(model, fifth=False)
+    assert nominal.regime == "supercritical" and nominal.p1 < 0
+    assert (got.regime, got.p1, got.onset_deg, got.mu_per_deg) == (
+        "undecided",
+        None,
+        nominal.onset_deg,
+        nominal.mu_per_deg,
+    )
+    assert got.refused == f"at the onset {nominal.onset_deg:.4f} deg: the centre manifold is singular"

@@ -331,7 +331,7 @@ def test_the_no_onset_statements_say_what_the_scan_shows():
     up = [{"alpha0_deg": 30.0, "direction": "up"}]
     found = regime.classify(grid, grid - 30.0, up, [], -1.0, (20, 40))
     (statement,) = found["statements"]
-    assert found["regime"] == "no_onset" and found["onset_deg"] is None
+    assert found["regime"] == "no_onset" and found["onset_deg"] is None and found["supercritical"] is None
     assert "neither" not in statement and "changes sign from - to + at 30.000 deg, but mu" in statement
     assert "damped below 30.000 deg and growing above it" in statement
 
@@ -581,3 +581,28 @@ def test_runs_and_longest_run():
     assert regime.longest_run(grid, flags) == [6.0, 10.0]
     assert regime.longest_run(grid, [True, True, False, True, True, False, False, False]) == [0.0, 2.0]
     assert regime.longest_run(grid, [False] * 8) is None
+
+
+@pytest.mark.parametrize(
+    ("p1", "expected"),
+    [
+        (None, ("undecided", None, "the reduction refused there, so p1 is not known")),
+        (0.0, ("undecided", None, "p1 = 0 exactly (a degenerate Hopf point, where the fifth order decides)")),
+        (-1e-300, ("supercritical", True, None)),
+        (1e-300, ("subcritical", False, None)),
+    ],
+)
+def test_an_onset_whose_p1_does_not_decide_is_undecided(p1, expected):
+    """An onset at 30 deg with p1 unknown (the reduction refused) or exactly zero: neither super- nor
+    subcritical, and the statement says why; the smallest p1 of either sign decides."""
+    name, supercritical, why = expected
+    grid = np.linspace(20, 40, 21)
+    up = [{"alpha0_deg": 30.0, "direction": "up"}]
+    found = regime.classify(grid, grid - 30.0, up, up, p1, (20, 40))
+    assert (found["regime"], found["supercritical"], found["onset_deg"]) == (name, supercritical, 30.0)
+    if why is not None:
+        assert found["statements"] == [
+            "Hopf bifurcation at 30.000 deg whose criticality the third-order theory does not decide: "
+            f"{why}; neither a stable limit cycle nor its absence is predicted."
+        ]
+    assert name in regime.REGIMES

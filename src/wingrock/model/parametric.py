@@ -519,7 +519,7 @@ def evaluate(
         scan.dutch_roll_real,
         scan.crossings,
         scan.crossings,
-        p1 if p1 is not None else 0.0,
+        p1,
         model.validity,
     )
     cycle = {"beta_amp": None, "phi_amp": None, "theta_mean": None, "lateral_freq": None}

@@ -19,7 +19,7 @@ N_SCAN = 81
 __all__ = ["REGIMES", "N_SCAN", "first_up", "runs", "longest_run", "classify"]
 
 #: Regimes written to summary.json under "regime".
-REGIMES = ("supercritical", "subcritical", "no_onset", "several_onsets", "no_dutch_roll")
+REGIMES = ("supercritical", "subcritical", "no_onset", "several_onsets", "no_dutch_roll", "undecided")
 
 
 def first_up(found: list[dict]) -> float | None:
@@ -55,8 +55,10 @@ def classify(grid, dutch_roll_real, eigenvalue_crossings, mu_crossings, p1_at_on
 
     ``grid`` (deg) and ``dutch_roll_real`` (Re of the Dutch-roll eigenvalue there, nan where the lateral
     mode is not oscillatory) come from the linear scan; the crossings are :func:`wingrock.model.linear.crossings` of
-    Re(Dutch roll) and of mu; ``p1_at_onset`` is the MTS p1 at the eigenvalue onset (None without one).
-    The first matching regime of: no_dutch_roll, several_onsets, no_onset, subcritical, supercritical.
+    Re(Dutch roll) and of mu; ``p1_at_onset`` is the MTS p1 at the eigenvalue onset (None without one, or
+    where the reduction refused there). The first matching regime of: no_dutch_roll, several_onsets, no_onset,
+    undecided (an onset whose p1 is None or exactly 0: the third order does not decide its criticality),
+    subcritical, supercritical.
     """
     lo, hi = validity
     onset = first_up(eigenvalue_crossings)
@@ -100,6 +102,17 @@ def classify(grid, dutch_roll_real, eigenvalue_crossings, mu_crossings, p1_at_on
         statements.append(
             f"No wing-rock onset in the validity range [{lo:g}, {hi:g}] deg: {which}; the trim is {state}."
         )
+    elif p1_at_onset is None or p1_at_onset == 0:
+        regime = "undecided"
+        why = (
+            "the reduction refused there, so p1 is not known"
+            if p1_at_onset is None
+            else "p1 = 0 exactly (a degenerate Hopf point, where the fifth order decides)"
+        )
+        statements.append(
+            f"Hopf bifurcation at {onset:.3f} deg whose criticality the third-order theory does not decide: {why}; "
+            "neither a stable limit cycle nor its absence is predicted."
+        )
     elif p1_at_onset > 0:
         regime = "subcritical"
         statements.append(
@@ -119,7 +132,7 @@ def classify(grid, dutch_roll_real, eigenvalue_crossings, mu_crossings, p1_at_on
         "regime": regime,
         "statements": statements,
         "onset_deg": onset,
-        "supercritical": None if onset is None or p1_at_onset is None else bool(p1_at_onset < 0),
+        "supercritical": None if onset is None or p1_at_onset is None or p1_at_onset == 0 else bool(p1_at_onset < 0),
         "crossings": {"eigenvalue": eigenvalue_crossings, "mu": mu_crossings},
         "no_dutch_roll_deg": missing,
     }

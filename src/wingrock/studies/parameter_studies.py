@@ -33,6 +33,7 @@ import numpy as np
 
 from wingrock.model import parametric
 from wingrock.model.parametric import ParametricModel
+from wingrock.paper.regime import REGIMES
 
 __all__ = [
     "RELATIVE_CHANGE",
@@ -87,8 +88,6 @@ RELATIVE_CHANGE = 0.1
 QUANTILES = (0.05, 0.5, 0.95)
 #: Bootstrap resamples of the standard errors (fixed seed: the study's seed).
 BOOTSTRAP = 200
-#: Every regime a variant can have (wingrock.paper.regime.classify).
-REGIMES = ("supercritical", "subcritical", "no_onset", "several_onsets", "no_dutch_roll")
 #: The largest difference (deg) between the map's onset curve and AUTO's continuation of the Hopf point.
 AUTO_TOLERANCE_DEG = 0.01
 #: Columns of sensitivity.csv.
