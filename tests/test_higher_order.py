@@ -570,3 +570,112 @@ def test_theory_summary_has_no_fold_unless_p1_is_positive_and_nothing_of_the_hop
     assert none["p1_hopf"] == {"paper_mts": None, "exact": None, "lyapunov": None}
     assert none["error_budget"] is None and none["fold"] is None
     assert none["paper"] == {k: [30.1, 30.2] for k in higher_order.TOLERANCES}
+
+
+# --- the cycles of the amplitude equation, its Pade approximant and the root test --------------------------------
+
+
+def test_first_roots_are_the_first_two_positive_real_roots_with_their_stability():
+    """Of 0 (no cycle), a negative root, a complex pair 1e-9 off the real axis at 0.01 (10 |u| * 1e-8 off: not a
+    cycle) and 0.16, 0.04, 0.09 in any order, the first two positive real ones, 0.04 (F' < 0: stable) and 0.09."""
+    roots = np.array([0.0, -0.3, 0.01 + 1e-9j, 0.01 - 1e-9j, 0.16, 0.09, 0.04])
+    assert higher_order._first_roots(lambda u: u - 0.05, roots) == [(0.2, True), (0.3, False)]
+
+
+_S2 = math.sqrt(0.2)
+
+
+@pytest.mark.parametrize(
+    ("s", "p1", "p5", "expected"),
+    [
+        (-0.1, -1.0, 0.0, []),  # below a supercritical onset: no cycle
+        (0.1, -1.0, 0.0, [(math.sqrt(0.1), True)]),  # above it: the stable cycle u = s
+        (0.2, -1.0, 1.0, [(math.sqrt((1 - _S2) / 2), True)]),  # two roots: only the one born at the Hopf point
+        (0.3, -1.0, 1.0, []),  # s - u + u^2 > 0: the truncation has no cycle
+        (0.1, 1.0, -2.0, [(math.sqrt((1 + math.sqrt(1.8)) / 4), True)]),  # above a subcritical onset: the large one
+        (-0.1, 1.0, -2.0, [(math.sqrt((1 - _S2) / 4), False), (math.sqrt((1 + _S2) / 4), True)]),  # below: both
+        (-0.1, 1.0, 1.0, [(math.sqrt((math.sqrt(1.4) - 1) / 2), False)]),  # below, no fold in the truncation
+        (-0.1, 0.0, 1.0, [(0.1**0.25, False)]),  # p1 = 0 exactly: the fifth order decides (unstable, u^2 = 0.1)
+    ],
+)
+def test_cycles_of_the_fifth_order_amplitude_equation(s, p1, p5, expected):
+    """F(u) = s + p1 u + p5 u^2 (s = mu/2), the roots by the quadratic formula."""
+    got = higher_order.cycles(_nf(5, 2 * s, 3.0, [p1, p5]))
+    assert [stable for _, stable in got] == [stable for _, stable in expected]
+    assert [A for A, _ in got] == pytest.approx([A for A, _ in expected], rel=1e-12)
+
+
+def _pade_2_1(c):
+    """The [2/1] approximant of c0 + c1 u + c2 u^2 + c3 u^3 by hand: (a0 + a1 u + a2 u^2) / (1 + b u) with
+    b = -c3 / c2, a0 = c0, a1 = c1 + b c0, a2 = c2 + b c1; its positive numerator roots below the pole -1/b (if
+    positive), each with the sign of F' there."""
+    b = -c[3] / c[2]
+    a0, a1, a2 = c[0], c[1] + b * c[0], c[2] + b * c[1]
+    pole = -1 / b if b < 0 else math.inf
+    disc = a1**2 - 4 * a2 * a0
+    roots = [] if disc < 0 else sorted((-a1 + sign * math.sqrt(disc)) / (2 * a2) for sign in (1, -1))
+    return [(math.sqrt(u), (a1 + 2 * a2 * u) / (1 + b * u) < 0) for u in roots if 0 < u < pole]
+
+
+def _with_pole():
+    """c of (-0.01 + a1 u + a2 u^2) / (1 - u / 0.06) with numerator roots 0.04 and 0.09, the pole between them."""
+    b, a0 = -1 / 0.06, -0.01
+    a1, a2 = -a0 * (1 / 0.04 + 1 / 0.09), a0 / (0.04 * 0.09)
+    c1 = a1 - b * a0
+    c2 = a2 - b * c1
+    return [a0, c1, c2, -b * c2]
+
+
+@pytest.mark.parametrize(
+    ("c", "roots", "cycles"),
+    [
+        ([-0.1, -1.0, 2.0, 1.0], 1, 0),  # p1 < 0, mu < 0: no cycle, though the approximant has an (unstable) root
+        ([0.1, -1.0, 2.0, 0.5], 2, 1),  # p1 < 0, mu > 0, two roots: the stable one born at the Hopf point
+        ([0.1, 1.0, -2.0, -1.0], 1, 1),  # p1 > 0, mu > 0: the large stable cycle
+        ([-0.1, 0.05, -0.975, -0.4875], 0, 0),  # p1 > 0, mu < 0: (-0.1 + 0.1 u - u^2) / (1 - u / 2) has no root
+        ([-0.1, 0.0, 1.0, 0.5], 1, 1),  # p1 = 0 exactly, mu < 0: the unstable cycle
+        (_with_pole(), 1, 1),  # roots 0.04 and 0.09 with the pole 0.06 between: only the first is a cycle
+    ],
+)
+def test_pade_cycles_of_the_seventh_order_are_those_of_its_2_1_approximant_by_hand(c, roots, cycles):
+    """The first ``cycles`` of the ``roots`` below the pole of the approximant worked by hand."""
+    candidates = _pade_2_1(c)
+    assert len(candidates) == roots
+    expected = candidates[:cycles]
+    got = higher_order.pade_cycles(_nf(7, 2 * c[0], 3.0, c[1:]))
+    assert [stable for _, stable in got] == [stable for _, stable in expected]
+    assert [A for A, _ in got] == pytest.approx([A for A, _ in expected], rel=1e-10)
+
+
+def test_a_pole_off_the_real_axis_is_no_barrier():
+    """F = N / D exactly (N of degree 4 with roots 0.04, 0.09, -1, -2; D of degree 3 with roots 0.06 +- 0.05 i and
+    -3, so D > 0 on u > 0): the fifteenth order's Pade approximant [4/3] is F, whose complex poles near the cycles
+    stop nothing: the unstable cycle 0.04 and the stable 0.09 below a subcritical onset."""
+    mu = -0.02
+    N = np.polynomial.Polynomial.fromroots([0.04, 0.09, -1.0, -2.0])
+    N = N * (mu / 2 / N(0))
+    D = np.polynomial.Polynomial.fromroots([0.06 + 0.05j, 0.06 - 0.05j, -3.0])
+    D = np.polynomial.Polynomial(D.coef.real / D(0).real)
+    series = np.zeros(8)  # N / D to u^7: D c = N term by term
+    n, d = np.pad(N.coef, (0, 8)), np.pad(D.coef, (0, 8))
+    for k in range(8):
+        series[k] = n[k] - sum(d[j] * series[k - j] for j in range(1, k + 1))
+    assert series[1] > 0
+    got = higher_order.pade_cycles(_nf(15, 2 * series[0], 3.0, series[1:]))
+    assert [s for _, s in got] == [False, True]
+    assert [A for A, _ in got] == pytest.approx([0.2, 0.3], rel=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("radial", "first", "expected"),
+    [
+        ([-2.0, 1e-3, 5 / 0.3**3, 5 / 0.3**4], 3, math.sqrt(0.3)),  # two coefficients from u^3 on suffice
+        ([-2.0, 1e-3, 5 / 0.3**3, 5 / 0.3**4], 4, None),  # one does not
+        ([-2.0, 1e-3, 5 / 0.3**3, 0.0, 5 / 0.3**5, 5 / 0.3**6], 3, math.sqrt(0.3)),  # a zero coefficient is left out
+        ([-2.0, 1e-3, 1.0, -1.0, 1.0, -1.0], 3, None),  # |p_k| constant: no growth, no finite radius seen
+        ([-2.0, 1e-3, 8.0, -16.0, 32.0], 3, math.sqrt(0.5)),  # growth by 2 per term: u_c = 1/2, slope log 2 < 1
+    ],
+)
+def test_convergence_radius_of_constructed_series(radial, first, expected):
+    got = higher_order.convergence_radius(radial, first=first)
+    assert got == (None if expected is None else pytest.approx(expected, rel=1e-9))

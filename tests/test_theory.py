@@ -215,6 +215,7 @@ def test_the_pade_resummation_of_an_exactly_rational_amplitude_equation_has_its_
     assert c[1] > 0  # p1 > 0: a subcritical onset
     nf = normal_form.NormalForm(15, complex(mu / 2, 3.0), tuple(complex(x) for x in c[1:]), 1.0, 0, np.zeros((2, 1)))
     (A1, s1), (A2, s2) = higher_order.pade_cycles(nf)
-    assert (A1, A2) == pytest.approx((math.sqrt(u1), math.sqrt(u2)), rel=1e-8) and not s1 and s2
+    # exact to rounding ([3/4] instead of [4/3] would be 2e-9 off)
+    assert (A1, A2) == pytest.approx((math.sqrt(u1), math.sqrt(u2)), rel=1e-12) and not s1 and s2
     truncated = higher_order.cycles(nf)  # the series to u^7 misses the stable cycle by some 1e-5
     assert len(truncated) == 2 and abs(truncated[1][0] / math.sqrt(u2) - 1) > 1e-6

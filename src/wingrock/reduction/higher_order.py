@@ -162,9 +162,9 @@ def _amplitude_polynomial(nf: normal_form.NormalForm) -> np.polynomial.Polynomia
     return np.polynomial.Polynomial([nf.mu / 2, *nf.radial])
 
 
-def _first_roots(F, Fprime, roots) -> list[tuple[float, bool]]:
-    """The cycle born at the Hopf point and the one past its fold: the first two positive real roots
-    u of F as (A, stable), stable where F'(u) < 0."""
+def _first_roots(Fprime, roots) -> list[tuple[float, bool]]:
+    """The cycle born at the Hopf point and the one past its fold: the first two positive real ``roots``
+    u of F (those within 1e-9 |u| of the real axis) as (A, stable), stable where F'(u) < 0."""
     u = sorted(r.real for r in roots if abs(r.imag) <= 1e-9 * abs(r) and r.real > 0)
     return [(math.sqrt(x), bool(Fprime(x) < 0)) for x in u[:2]]
 
@@ -177,7 +177,7 @@ def cycles(nf: normal_form.NormalForm) -> list[tuple[float, bool]]:
     if nf.p1 < 0 and nf.mu <= 0:
         return []
     F = _amplitude_polynomial(nf)
-    found = _first_roots(F, F.deriv(), F.roots())
+    found = _first_roots(F.deriv(), F.roots())
     if nf.p1 < 0:
         return found[:1] if found and found[0][1] else []
     if nf.mu > 0:  # subcritical, above the onset: only a large stable cycle can exist (F(0) > 0)
@@ -190,11 +190,11 @@ def pade_cycles(nf: normal_form.NormalForm) -> list[tuple[float, bool]]:
     of the reduction's order): the roots of its numerator before the first positive pole."""
     from scipy.interpolate import pade
 
-    c = np.array([nf.mu / 2, *nf.radial])
-    L, M = pade_degrees(nf.order)
+    c = np.array([nf.mu / 2, *nf.radial])  # the K + 1 = L + M + 1 coefficients the approximant matches
+    M = pade_degrees(nf.order)[1]
     try:
         with np.errstate(all="ignore"):
-            p, q = pade(c[: L + M + 1], M, L)
+            p, q = pade(c, M)  # numerator degree len(c) - 1 - M = L
     except (np.linalg.LinAlgError, ValueError):
         return []
     num, den = np.polynomial.Polynomial(p.coeffs[::-1]), np.polynomial.Polynomial(q.coeffs[::-1])
@@ -202,9 +202,7 @@ def pade_cycles(nf: normal_form.NormalForm) -> list[tuple[float, bool]]:
     barrier = min(poles, default=math.inf)
     # at a root of the numerator F' = num' / den
     found = [
-        (A, stable)
-        for A, stable in _first_roots(num, lambda u: num.deriv()(u) / den(u), num.roots())
-        if A * A < barrier
+        (A, stable) for A, stable in _first_roots(lambda u: num.deriv()(u) / den(u), num.roots()) if A * A < barrier
     ]
     if nf.p1 < 0:
         return found[:1] if found and found[0][1] and nf.mu > 0 else []
