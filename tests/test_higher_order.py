@@ -566,6 +566,9 @@ def test_theory_summary_has_no_fold_unless_p1_is_positive_and_nothing_of_the_hop
         models = {key: _subcritical(n, p1=p1) for key, n in higher_order.ORDERS.items()}
         out = higher_order.theory_summary(None, None, a, ref, 30.0, amplitudes, _Paper(), models, fold_limit_deg=20.0)
         assert out["fold"] is None and out["p1_hopf"]["exact"] == pytest.approx(p1, abs=1e-15)
+    refused = {**models, "third_order": _Stand(3, lambda a: None)}  # the third order refuses at the Hopf point
+    out = higher_order.theory_summary(None, None, a, ref, 30.0, amplitudes, _Paper(), refused, fold_limit_deg=20.0)
+    assert out["p1_hopf"]["exact"] is None and out["fold"] is None
     none = higher_order.theory_summary(None, None, a, ref, None, amplitudes, _Paper(), models, fold_limit_deg=20.0)
     assert none["p1_hopf"] == {"paper_mts": None, "exact": None, "lyapunov": None}
     assert none["error_budget"] is None and none["fold"] is None
@@ -679,3 +682,28 @@ def test_a_pole_off_the_real_axis_is_no_barrier():
 def test_convergence_radius_of_constructed_series(radial, first, expected):
     got = higher_order.convergence_radius(radial, first=first)
     assert got == (None if expected is None else pytest.approx(expected, rel=1e-9))
+
+
+def test_theory_summary_passes_the_legs_to_the_amplitudes_and_the_convergence(no_budget):
+    """With the amplitudes computed (none given): leg 1 at 34 deg has no cycle of a supercritical onset, so the
+    fifth order's ranges against its own amplitudes end at 33; the convergence of the fifteenth order (the root
+    test's series of :func:`_series_form`) reaches its radius at 29 deg on leg 0 and at 28 when 29 is on leg 1;
+    an empty branch has no convergence entry."""
+    models = {key: _supercritical(n) for key, n in higher_order.ORDERS.items()}
+    a = np.array([31.0, 32.0, 33.0, 34.0])
+    ref = models["fifth_order"].beta_amplitude(a)
+    out = higher_order.theory_summary(None, None, a, ref, None, None, _Paper(), models, [0, 0, 0, 1])
+    assert out["fifth_order"] == dict.fromkeys(higher_order.TOLERANCES, [31.0, 33.0])
+    assert higher_order.theory_summary(None, None, a, ref, None, None, _Paper(), models)[
+        "fifth_order"
+    ] == dict.fromkeys(higher_order.TOLERANCES, [31.0, 34.0])
+    series = {"fifteenth_order": _Stand(15, _series_form)}
+    b = [21.0, 23.0, 24.0, 25.0, 26.0, 27.0, 29.0, 28.0]
+    given = {"paper": np.full(len(b), np.nan)}
+    legs = [0, 0, 0, 0, 0, 0, 1, 0]
+    assert (
+        higher_order.theory_summary(None, None, b, b, None, given, _Paper(), series)["convergence"]["limit_deg"] == 29.0
+    )
+    on_leg_1 = higher_order.theory_summary(None, None, b, b, None, given, _Paper(), series, legs)
+    assert on_leg_1["convergence"]["limit_deg"] == 28.0
+    assert higher_order.theory_summary(None, None, [], [], None, {}, _Paper(), series)["convergence"] is None

@@ -642,10 +642,13 @@ def test_evaluate_rows_name_the_cause_of_each_missing_result(evaluated):
 
 
 def test_evaluate_rows_report_progress_every_tenth(evaluated):
-    """25 rows: progress at every second (25 // 10 = 2, a whole step), counted from 1; 3 rows: at every one."""
+    """Every tenth of the rows, counted from 1, in whole steps: 30 rows at every third, 25 at every second
+    (25 // 10 = 2); 3 rows at every one."""
     calls = []
-    ps.evaluate_rows(evaluated, np.zeros((25, 2)), limit_cycle_deg=None, progress=lambda *a: calls.append(a))
-    assert calls == [("variant %d of %d", i + 1, 25) for i in range(0, 25, 2)]
+    for n, step in ((30, 3), (25, 2)):
+        calls.clear()
+        ps.evaluate_rows(evaluated, np.zeros((n, 2)), limit_cycle_deg=None, progress=lambda *a: calls.append(a))
+        assert calls == [("variant %d of %d", i + 1, n) for i in range(0, n, step)]
     calls.clear()
     ps.evaluate_rows(evaluated, np.zeros((3, 2)), limit_cycle_deg=None, progress=lambda *a: calls.append(a))
     assert [c[1] for c in calls] == [1, 2, 3]
