@@ -10,6 +10,7 @@ import pytest
 from wingrock.inputs import aircraft
 from wingrock.model import characteristic, parametric
 from wingrock.model.states import LATERAL_Y_INDEX
+from wingrock.paper import regime
 from wingrock.paper.regime import N_SCAN
 from wingrock.studies import ensemble
 
@@ -69,7 +70,7 @@ def test_every_test_aircraft_has_the_eigenvalue_routes_onsets_and_classification
             got = ensemble._refine_hurwitz(
                 model, P[None], grid[i], grid[i + 1], coef[i], coef[i + 1], decided[i] & decided[i + 1]
             )
-        first = next(c["alpha0_deg"] for c in scan.crossings if c["direction"] == "up")
+        first = regime.first_up(scan.crossings)
         assert got[0] == pytest.approx(first, abs=1e-9)
 
 
@@ -99,7 +100,7 @@ def test_ten_thousand_random_classes_have_the_eigenvalue_routes_onsets_and_class
     assert len(differ) < 20
     for k in differ:
         P = ens.parameters(ens.class_choices(classes[[k]]))[0]
-        first = next(c["alpha0_deg"] for c in parametric.onsets(ens.model, P).crossings if c["direction"] == "up")
+        first = regime.first_up(parametric.onsets(ens.model, P).crossings)
         assert new["onset_deg"][k] == pytest.approx(first, abs=1e-9)
 
 
@@ -148,8 +149,7 @@ def paper_ensemble():
     # brentq's root of the one variant
     for k in np.flatnonzero(np.isfinite(old["onset_deg"])):
         P = ens.parameters(ens.class_choices(classes[[k]]))[0]
-        crossings = parametric.onsets(ens.model, P).crossings
-        old["onset_deg"][k] = next(c["alpha0_deg"] for c in crossings if c["direction"] == "up")
+        old["onset_deg"][k] = regime.first_up(parametric.onsets(ens.model, P).crossings)
     return ens, crit, classes, old
 
 
