@@ -1,5 +1,6 @@
 """Shared fixtures and hooks: the repository root, the git-ignored output folder, the pipeline builds (defined and
-scheduled in tests/builds.py, whose docstring says how to use them) and the paper's aircraft."""
+scheduled in tests/builds.py, whose docstring says how to use them), the paper's aircraft, and the check that a
+test without the ``build`` marker starts no other process (tests/processes.py)."""
 
 import importlib.util
 import os
@@ -7,6 +8,7 @@ from types import SimpleNamespace
 
 import builds
 import pytest
+from processes import pytest_runtest_call, pytest_runtest_setup  # noqa: F401 - hooks: unit tests stay in-process
 
 # One BLAS thread in the test process: its linear algebra is small, and a second OpenBLAS thread only spins
 # against the pipeline builds that share the cores. Snakemake sets the jobs' own (threads: 1). Before any test

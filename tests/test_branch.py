@@ -20,6 +20,7 @@ def branch(appendix):
     return m, res
 
 
+@pytest.mark.build
 def test_hopf_point_is_the_eigenvalue_onset(branch):
     """Its setup derives Eq. 8 of R1 (shared with the other modules, conftest.appendix) and
     continues the full model's branch with AUTO: the branch that the module checks."""
@@ -30,6 +31,7 @@ def test_hopf_point_is_the_eigenvalue_onset(branch):
     assert res.alpha0_deg.max() >= 31.4
 
 
+@pytest.mark.build
 @pytest.mark.parametrize("alpha0_deg", [30.0, 31.0])
 def test_continued_amplitude_equals_long_simulation(branch, alpha0_deg):
     m, res = branch
@@ -93,6 +95,7 @@ def test_best_order_meets_the_accuracy_targets_on_the_builds_own_branch(pipeline
     assert conv["radius_min"] == pytest.approx(radius.min()) and conv["radius_max"] == pytest.approx(radius.max())
 
 
+@pytest.mark.build
 def test_a_wing_rock_band_is_followed_from_one_hopf_point_to_the_other():
     # tests/data/band_fighter.txt: roll damping that recovers at high alpha0 gives a band of wing rock between two
     # Hopf points; the placed orbit range takes AUTO from the first to the second, and the default order of the

@@ -123,6 +123,7 @@ def test_a_cache_folder_that_cannot_be_one_is_refused(tmp_path, monkeypatch, cas
     assert check_cache_dir() == tmp_path / "new" / "rhs" and (tmp_path / "new" / "rhs").is_dir()
 
 
+@pytest.mark.build
 def test_snakemake_stops_at_start_on_a_bad_cache_folder(tmp_path, monkeypatch):
     """One line naming the variable, the fix and the path, exit status 1, before any job: a dry run gets no
     further than the start-up checks (it would list the jobs) and writes nothing."""
@@ -213,6 +214,7 @@ def _file(entry, suffix):
     [("nbi", ("junk", "cut", "empty", "junk")), ("nbc", ("cut", "cut", "empty", "junk"))],
     ids=["index", "data"],
 )
+@pytest.mark.build
 def test_a_damaged_numba_cache_entry_is_compiled_again(numba_cache, tmp_path, suffix, damages):
     """The index (or data) file of the integrator's entry and of each field's, each damaged as ``damages`` says
     (in that order): a fresh process compiles every one again with one warning naming it and computes the same

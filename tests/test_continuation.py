@@ -98,6 +98,7 @@ def test_ode_text_rejects_free_symbols():
 # -- (a) Hopf normal form: closed forms -----------------------------------------------
 
 
+@pytest.mark.build
 def test_normal_form_hopf_location(supercritical):
     assert len(supercritical.hopf) == 1
     h = supercritical.hopf[0]
@@ -106,6 +107,7 @@ def test_normal_form_hopf_location(supercritical):
     assert h.stable_before
 
 
+@pytest.mark.build
 def test_normal_form_amplitude_and_period(supercritical):
     r = supercritical
     mu = mu_of(r)
@@ -126,6 +128,7 @@ def nontrivial_multiplier(result):
     return m[np.arange(len(m)), np.abs(m - 1).argmax(axis=1)]
 
 
+@pytest.mark.build
 def test_supercritical_orbits_stable(supercritical):
     r = supercritical
     assert r.stable.all()
@@ -134,6 +137,7 @@ def test_supercritical_orbits_stable(supercritical):
     np.testing.assert_allclose(nontrivial_multiplier(r)[far].real, np.exp(-4 * np.pi * mu_of(r)[far]), rtol=1e-3)
 
 
+@pytest.mark.build
 def test_subcritical_orbits_unstable(subcritical):
     r = subcritical
     mu = mu_of(r)
@@ -183,6 +187,7 @@ def six():
     return result, T, f, sp.lambdify(a, mu), sp.lambdify(a, omega)
 
 
+@pytest.mark.build
 def test_six_state_hopf_and_closed_forms(six):
     """Its setup (the `six` fixture) is an AUTO continuation of six coupled states from the Hopf
     point to 36 deg in the aircraft's steps (orbit_dsmax = 0.05, config.yaml): the size of the aircraft's
@@ -197,6 +202,7 @@ def test_six_state_hopf_and_closed_forms(six):
     np.testing.assert_allclose(means, np.outer(T[:, 2], mu(a) / 2), rtol=0, atol=1e-8)
 
 
+@pytest.mark.build
 def test_six_state_amplitudes_match_simulation(six):
     r, T, f, mu, omega = six
     for target in (31.0, 35.0):
@@ -237,6 +243,7 @@ def test_extrema_of_one_spline_for_all_states_are_those_of_one_spline_each():
         assert (lo[j], hi[j]) == (v.min(), v.max())
 
 
+@pytest.mark.build
 def test_csv_columns_and_precision(supercritical, tmp_path):
     r = supercritical
     path = tmp_path / "orbits.csv"
@@ -251,6 +258,7 @@ def test_csv_columns_and_precision(supercritical, tmp_path):
     assert np.array_equal(back[:, 5].astype(bool), r.stable)
 
 
+@pytest.mark.build
 def test_files_go_to_workdir_and_runs_are_deterministic(tmp_path, monkeypatch, supercritical):
     cwd = tmp_path / "caller"
     work = tmp_path / "work"
@@ -263,11 +271,13 @@ def test_files_go_to_workdir_and_runs_are_deterministic(tmp_path, monkeypatch, s
     assert np.array_equal(r.amplitude["x"], supercritical.amplitude["x"])
 
 
+@pytest.mark.build
 def test_no_hopf_in_range_raises():
     with pytest.raises(C.NoHopfError, match="no Hopf"):
         C.hopf_continuation(*hopf_normal_form(-1), (20.0, 25.0))
 
 
+@pytest.mark.build
 def test_timeout_raises():
     with pytest.raises(C.AutoTimeoutError, match="did not finish"):
         C.hopf_continuation(*hopf_normal_form(-1), ALPHA_RANGE, timeout=1e-4)
@@ -303,6 +313,7 @@ def test_ode_text_extra_parameters(tmp_path):
         C.xpp_ode_text([x], [a * x], a, extra_parameters={x: 1.0})
 
 
+@pytest.mark.build
 def test_hopf_curve_normal_form_closed_form():
     states, rhs, a, k = hopf_normal_form_2()
     c = C.hopf_curve(states, rhs, a, k, ALPHA_RANGE, 0.1, (-0.2, 0.3))
@@ -318,6 +329,7 @@ def test_hopf_curve_normal_form_closed_form():
     np.testing.assert_allclose(c.state, 0.0, atol=1e-12)
 
 
+@pytest.mark.build
 def test_hopf_curve_errors():
     states, rhs, a, k = hopf_normal_form_2()
     with pytest.raises(ValueError, match="outside second_range"):
@@ -360,6 +372,7 @@ def dutch_roll_real_root(J, P, guess_deg, half_width=0.5):
     return root, lam(root).imag
 
 
+@pytest.mark.build
 def test_full_model_symbols_substitute_back(fighter):
     """With the number put back, the model with a symbol is the model of the data file, exactly."""
     ac, f, P, _, _ = fighter
@@ -369,6 +382,7 @@ def test_full_model_symbols_substitute_back(fighter):
         eom.full_model(ac, {"C_l:nope": P})
 
 
+@pytest.mark.build
 def test_fighter_hopf_curve_against_linearisation(fighter):
     """At every AUTO point (P, alpha0*), Re(Dutch roll) of the linearisation vanishes at alpha0* (brentq
     root within 1e-6 deg; 2e-8 deg when written) and Im(Dutch roll) = 2 pi / period."""
@@ -382,6 +396,7 @@ def test_fighter_hopf_curve_against_linearisation(fighter):
     assert np.all(np.diff(c.alpha0_deg) < 0)
 
 
+@pytest.mark.build
 def test_fighter_hopf_curve_through_nominal_hopf_point(fighter):
     """The curve passes through the one-parameter Hopf point at the nominal P = -0.22: AUTO's start point is
     the onset of the data file's model, and the two-parameter points on both sides interpolate to it."""

@@ -156,6 +156,7 @@ def test_save_figure_is_byte_reproducible(output_dir):
     assert b"Software" not in png_a.read_bytes()
 
 
+@pytest.mark.build
 def test_kernel_channels_are_sockets_of_the_job_not_tcp_ports(tmp_path):
     """A figure job's kernel talks over Unix sockets in a folder of its own, removed afterwards: TCP ports, which
     jupyter_client picks before the kernel binds them, could be picked by two jobs at once (a kernel of a test
@@ -176,6 +177,7 @@ def test_kernel_channels_are_sockets_of_the_job_not_tcp_ports(tmp_path):
     assert not Path(ip).parent.exists()
 
 
+@pytest.mark.build
 def test_figure_kernels_do_not_import_sympy():
     """The figure notebooks import wingrock.outputs.figures only; it must not pull in sympy (a costly import in every figure job)."""
     code = "import sys, wingrock.outputs.figures; print('sympy' in sys.modules)"

@@ -54,6 +54,7 @@ def bautin_value(model):
     return b["value"]
 
 
+@pytest.mark.build
 def test_autos_fold_curve_lies_below_the_onset_and_closes_on_it_at_the_bautin_point(curve, model, bautin_value):
     assert curve.second.min() < 0.64 and curve.second.max() > 0.71  # both ways from START
     assert np.all(np.diff(curve.second) >= 0)
@@ -69,6 +70,7 @@ def test_autos_fold_curve_lies_below_the_onset_and_closes_on_it_at_the_bautin_po
     assert width[0] / d[0] < width[-1] / d[-1] / 3
 
 
+@pytest.mark.build
 def test_the_normal_forms_fold_converges_to_autos_towards_the_bautin_point(curve, model, bautin_value):
     check = parameter_studies.fold_check(
         {"value": curve.second, "alpha0_deg": curve.alpha0_deg}, model, TOP, bautin_value, points=8
@@ -87,6 +89,7 @@ def test_the_normal_forms_fold_converges_to_autos_towards_the_bautin_point(curve
     assert fifth[0] > width[0]
 
 
+@pytest.mark.build
 def test_inside_the_bistable_band_a_small_disturbance_returns_to_the_trim_and_a_large_one_starts_wing_rock(
     ac, model, curve, tmp_path
 ):
@@ -111,6 +114,7 @@ def test_inside_the_bistable_band_a_small_disturbance_returns_to_the_trim_and_a_
     assert math.isfinite(big["beta_amp"])
 
 
+@pytest.mark.build
 def test_the_study_report_states_the_band_and_tabulates_the_fold_check(curve, model, bautin_value):
     from wingrock.outputs import report
 

@@ -490,6 +490,7 @@ def test_jsbsims_modes_are_named_by_their_eigenvectors(f16):
     assert divergence.real > 0 and np.min(np.abs(lateral_ev - divergence)) > 1e-3
 
 
+@pytest.mark.build
 def test_a_bad_jsbsim_configuration_stops_before_any_job_with_one_line(tmp_path):
     """A sweep outside the trimmed range and an aircraft file with a non-number, each through Snakemake: one
     line naming the key or the file, line and element, exit 1, nothing built."""

@@ -35,6 +35,7 @@ def test_a_stage_imports_nothing_on_its_own(stage):
     assert len(tree.body) == 1 and isinstance(tree.body[0], ast.Expr) and ast.get_docstring(tree)
 
 
+@pytest.mark.build
 def test_import_wingrock_loads_no_numerics():
     out = subprocess.run(
         [
@@ -79,6 +80,7 @@ def test_the_rules_list_nested_modules_by_relative_path():
         pipeline.source_files("figures")
 
 
+@pytest.mark.build
 def test_snakemake_lint_asks_only_for_conda():
     """``snakemake --lint`` is clean but for its advice of a conda environment per rule: these machines have
     no conda, and every rule runs in the one pinned environment of environment.txt."""

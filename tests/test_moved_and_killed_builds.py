@@ -19,6 +19,8 @@ import pytest
 import yaml
 from builds import REPO_ROOT, snapshot
 
+pytestmark = pytest.mark.build  # each test runs Snakemake on a project folder of its own
+
 TARGETS = ["results/generic_fighter/eom/R1/coefficients.csv", "results/generic_fighter/eom/R1/code.json"]
 CONFIG = {"readings": ["R1"], "reading": "R1"}
 #: What may differ between two builds of the same inputs: the logs and the benchmark files hold times.

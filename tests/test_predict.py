@@ -95,6 +95,7 @@ def test_namespace_is_lambdifys():
     assert all(NAMESPACE[k] is v for k, v in theirs.items())
 
 
+@pytest.mark.build
 def test_a_simulation_job_gets_the_same_models_and_parameters_without_sympy(appendix, tmp_path):
     """generate_code's code.json (keys as written by the rule) read back in a fresh interpreter that imports only
     what simulate_case imports: no sympy, and the same derivatives and parameters bit for bit. One reading: the

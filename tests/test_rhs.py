@@ -158,6 +158,7 @@ def _children(cache_dir, n):
     return [out.split() for out, _ in outs]
 
 
+@pytest.mark.build
 def test_racing_jobs_then_a_fresh_process_share_one_cache_entry(tmp_path):
     """Slow (three fresh interpreters that import numba and compile or load the field and the
     integrator): a cache shared between processes can only be shown with separate processes."""

@@ -205,6 +205,7 @@ def test_the_bautin_aircraft_map_crosses_a_bautin_point_where_a_fold_of_cycles_i
     assert sorted(kinds) == ["subcritical", "supercritical"]
 
 
+@pytest.mark.build
 def test_the_onset_curve_is_autos_two_parameter_continuation_of_the_hopf_point(paper):
     import sympy as sp
 

@@ -214,6 +214,7 @@ def _texts(fig):
 # -- the notebooks -----------------------------------------------------------------------------------------
 
 
+@pytest.mark.build
 @pytest.mark.parametrize("name", STUDY_NOTEBOOKS)
 def test_notebook_writes_figure_and_data_byte_identically(name, executed):
     """Both runs write PNG, PDF, CSV and the executed notebook; PNG, PDF and CSV are byte-identical."""
@@ -236,6 +237,7 @@ def test_committed_study_notebooks_take_the_rule_parameters():
         assert assigned == expected, name
 
 
+@pytest.mark.build
 def test_tornado_table_is_the_ten_largest_onset_changes(inputs, executed):
     table = read_table(executed["fig_sensitivity"][0] / "fig_sensitivity.csv")
     rows = inputs["sensitivity"]
@@ -252,6 +254,7 @@ def test_tornado_table_is_the_ten_largest_onset_changes(inputs, executed):
     assert np.isfinite(table["beta_amp_plus_10pct"]).all()  # the limit cycle at 31 deg exists
 
 
+@pytest.mark.build
 def test_map_table_holds_the_curve_the_auto_points_and_the_bautin_point(inputs, executed):
     folder = inputs["bautin"]
     table = read_table(executed["fig_map"][0] / "fig_map.csv")
@@ -289,6 +292,7 @@ def test_map_table_holds_the_curve_the_auto_points_and_the_bautin_point(inputs, 
     assert band["max_width_deg"] == pytest.approx(float(np.nanmax(width)), rel=1e-9)  # map.json: 10 digits
 
 
+@pytest.mark.build
 def test_uncertainty_table_holds_histograms_quantiles_and_indices(inputs, executed):
     summary = inputs["uncertainty"]
     table = read_table(executed["fig_uncertainty"][0] / "fig_uncertainty.csv")

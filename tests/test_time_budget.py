@@ -15,6 +15,7 @@ def _tsv(path, *rows):
     path.write_text(HEADER + "".join(f"{s}\t0:00:0{int(s)}\t{rss}\t1\t1\t1\t0\t0\t50\t{cpu}\n" for s, rss, cpu in rows))
 
 
+@pytest.mark.build
 def test_time_budget_per_rule(tmp_path, repo_root):
     bench = tmp_path / "results" / "benchmarks"
     _tsv(bench / "simulate_case" / "R1_29.1.tsv", (2.5, 200.0, 2.0))

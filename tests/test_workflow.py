@@ -18,6 +18,7 @@ CONFIG = ROOT / "config" / "config.yaml"
 SCHEMA = ROOT / "config" / "schema.yaml"
 
 
+@pytest.mark.build
 def test_dag_builds():
     out = subprocess.run(
         [sys.executable, "-m", "snakemake", "-n", "-c2", "--forceall", "--quiet", "rules"],
