@@ -80,6 +80,36 @@ def test_the_rules_list_nested_modules_by_relative_path():
         pipeline.source_files("figures")
 
 
+def _imports_of_the_whole_tree(path):
+    """The wingrock modules a file imports, from the AST of the whole file (what pipeline._imports finds from
+    its import statements alone)."""
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.ImportFrom) and node.level == 0 and (node.module or "").startswith("wingrock"):
+            base = node.module.removeprefix("wingrock").lstrip(".")
+            found |= {base, *(f"{base}.{a.name}".lstrip(".") for a in node.names)}
+        elif isinstance(node, ast.Import):
+            found |= {a.name.removeprefix("wingrock.") for a in node.names if a.name.startswith("wingrock.")}
+    return {m for m in found if (PACKAGE / Path(*m.split("."))).with_suffix(".py").is_file()}
+
+
+def test_the_imports_found_from_the_statements_are_those_of_the_whole_syntax_tree(tmp_path):
+    root = PACKAGE.parents[1]
+    files = [*PACKAGE.rglob("*.py"), *(root / "workflow" / "scripts").glob("*.py")]
+    assert len(files) > 90
+    for path in files:
+        assert pipeline._imports(path) == _imports_of_the_whole_tree(path), path
+    # a docstring that only looks like an import, a parenthesised list over lines, an import inside a function
+    odd = tmp_path / "odd.py"
+    odd.write_text(
+        '"""Usage:\n\n    from wingrock is a package\n"""\n'
+        "from wingrock.model import (\n    eom,\n    linear,  # the Dutch roll\n)\n\n\ndef f():\n"
+        "    import wingrock.outputs.files\n"
+    )
+    expected = {"model.eom", "model.linear", "outputs.files"}  # "model" is a package, no file of its own
+    assert pipeline._imports(odd) == _imports_of_the_whole_tree(odd) == expected
+
+
 @pytest.mark.build
 def test_snakemake_lint_asks_only_for_conda():
     """``snakemake --lint`` is clean but for its advice of a conda environment per rule: these machines have

@@ -12,6 +12,7 @@ import ast
 import functools
 import logging
 import os
+import re
 import sys
 from pathlib import Path
 
@@ -34,19 +35,32 @@ def _module_file(name: str) -> Path | None:
     return path if name and path.is_file() else None
 
 
+#: An import statement of wingrock at any depth (its first line, or the whole of a parenthesised name list).
+_IMPORT_STATEMENT = re.compile(
+    r"^[ \t]*(from[ \t]+wingrock[\w.]*[ \t]+import[ \t]+(?:\([^)]*\)|[^\n]*)|import[ \t]+wingrock[^\n]*)", re.M
+)
+
+
 @functools.cache
 def _imports(path: Path) -> frozenset[str]:
     """wingrock modules (dotted names below ``wingrock``) a Python file imports: ``from wingrock.a.b import
     x``, ``from wingrock.a import b`` and ``import wingrock.a.b``, at any depth of the file; parsed once per
-    process, as every rule of a workflow asks for the same modules."""
+    process, as every rule of a workflow asks for the same modules. Only the import statements are parsed
+    (found by :data:`_IMPORT_STATEMENT`), not the whole file: Snakemake asks on every call, ``-n`` and
+    ``--unlock`` included, and parsing every module of the package would be most of its start-up."""
     found = set()
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-        if isinstance(node, ast.ImportFrom) and node.level == 0 and (node.module or "").split(".")[0] == "wingrock":
-            base = node.module.removeprefix("wingrock").lstrip(".")
-            found.add(base)
-            found |= {f"{base}.{a.name}".lstrip(".") for a in node.names}
-        elif isinstance(node, ast.Import):
-            found |= {a.name.removeprefix("wingrock.") for a in node.names if a.name.startswith("wingrock.")}
+    for match in _IMPORT_STATEMENT.finditer(path.read_text(encoding="utf-8")):
+        try:
+            statement = ast.parse(match.group(1).strip())
+        except SyntaxError:  # a line of text that only looks like an import
+            continue
+        for node in ast.walk(statement):
+            if isinstance(node, ast.ImportFrom) and node.level == 0 and (node.module or "").split(".")[0] == "wingrock":
+                base = node.module.removeprefix("wingrock").lstrip(".")
+                found.add(base)
+                found |= {f"{base}.{a.name}".lstrip(".") for a in node.names}
+            elif isinstance(node, ast.Import):
+                found |= {a.name.removeprefix("wingrock.") for a in node.names if a.name.startswith("wingrock.")}
     return frozenset(m for m in found if _module_file(m))
 
 

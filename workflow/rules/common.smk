@@ -1,4 +1,5 @@
 # Configuration checks, result paths, the angles of each reading and the table of figure notebooks.
+import functools
 from pathlib import Path
 
 from wingrock.inputs.aircraft import parse as parse_aircraft
@@ -27,14 +28,18 @@ R = config["reading"]
 STUDY = f"{RES}/study"
 #: Where the studies take their limit-cycle angle from: the checkpoint's placed angles (``auto``) or nowhere.
 LIMIT_CYCLE_SOURCE = f"{RES}/analysis/{R}/summary.json" if config["study"]["limit_cycle_deg"] == "auto" else []
-#: Jobs of the map (values of P per job) and of the uncertainty study (design rows per job); the rows are
-#: samples * (D + 2) for D declared uncertainties (data file and configuration, checked above).
-_UNCERTAIN = parse_aircraft(config["aircraft"], R).uncertainties(config["study"]["uncertainty"]["parameters"])
+#: Jobs of the map (values of P per job).
 MAP_CHUNKS = chunk_count(config["study"]["map"]["points"], config["study"]["map"]["chunk_points"])
-SAMPLE_CHUNKS = chunk_count(
-    config["study"]["uncertainty"]["samples"] * (len(_UNCERTAIN) + 2) if _UNCERTAIN else 0,
-    config["study"]["uncertainty"]["chunk_rows"],
-)
+
+
+@functools.cache
+def sample_chunks():
+    """Jobs of the uncertainty study (design rows per job): the rows are samples * (D + 2) for D declared
+    uncertainties (data file and configuration, checked at start). Read when a target needs them, so that
+    planning another target (``-n``, ``--unlock``) parses no aircraft file for them."""
+    uncertain = parse_aircraft(config["aircraft"], R).uncertainties(config["study"]["uncertainty"]["parameters"])
+    rows = config["study"]["uncertainty"]["samples"] * (len(uncertain) + 2) if uncertain else 0
+    return chunk_count(rows, config["study"]["uncertainty"]["chunk_rows"])
 
 
 def angles(reading):

@@ -4,14 +4,26 @@
 # linear criteria, the named readings and the one-at-a-time variants of the default reading get the nonlinear
 # evaluation, also in chunks. Not in `all`: the default build keeps its time.
 
-from wingrock.inputs.aircraft import candidates as _declared_candidates
-from wingrock.studies.ensemble import Ensemble as _Ensemble
 
-_CANDS = _declared_candidates(config["aircraft"])
-#: Linear classes of the declared ensemble (0 without candidates), and the jobs that scan them.
-ENSEMBLE_CLASSES = _Ensemble(_CANDS).n_classes if _CANDS is not None else 0
-ENSEMBLE_CLASS_CHUNKS = chunk_count(ENSEMBLE_CLASSES, config["ensemble"]["chunk_classes"])
-ENSEMBLE_MEMBER_CHUNKS = config["ensemble"]["member_chunks"] if _CANDS is not None else 0
+@functools.cache
+def ensemble_counts():
+    """(linear classes of the declared ensemble, jobs that scan them, jobs that evaluate its members), all 0
+    without candidates. Counted when a target needs them, so that planning another target (``-n``,
+    ``--unlock``) neither imports the ensemble's numerics nor reads the candidates."""
+    from wingrock.inputs.aircraft import candidates
+    from wingrock.studies.ensemble import Ensemble
+
+    cands = candidates(config["aircraft"])
+    if cands is None:
+        return 0, 0, 0
+    classes = Ensemble(cands).n_classes
+    return classes, chunk_count(classes, config["ensemble"]["chunk_classes"]), config["ensemble"]["member_chunks"]
+
+
+def ensemble_chunks(kind):
+    """The chunk files of the scan (``kind`` "scan", .csv) or of the members' evaluation ("members", .json)."""
+    count, ext = {"scan": (1, "csv"), "members": (2, "json")}[kind]
+    return lambda w: expand(f"{ENS}/{kind}/chunk_{{chunk}}.{ext}", chunk=range(ensemble_counts()[count]))
 
 
 rule derive_ensemble_model:
@@ -53,7 +65,7 @@ rule evaluate_ensemble:
         code=source_files("workflow/scripts/evaluate_ensemble.py"),
         data=config["aircraft"],
         model=rules.derive_ensemble_model.output.json,
-        scans=expand(f"{ENS}/scan/chunk_{{chunk}}.csv", chunk=range(ENSEMBLE_CLASS_CHUNKS)),
+        scans=ensemble_chunks("scan"),
     output:
         json=f"{ENS}/members/chunk_{{chunk}}.json",
     log:
@@ -62,7 +74,7 @@ rule evaluate_ensemble:
         f"{RES}/benchmarks/evaluate_ensemble/{{chunk}}.tsv"
     params:
         ensemble=config["ensemble"],
-        chunks=ENSEMBLE_MEMBER_CHUNKS,
+        chunks=lambda w: ensemble_counts()[2],
     script:
         "../scripts/evaluate_ensemble.py"
 
@@ -72,8 +84,8 @@ rule analyse_ensemble:
         code=source_files("workflow/scripts/analyse_ensemble.py"),
         data=config["aircraft"],
         model=rules.derive_ensemble_model.output.json,
-        scans=expand(f"{ENS}/scan/chunk_{{chunk}}.csv", chunk=range(ENSEMBLE_CLASS_CHUNKS)),
-        members=expand(f"{ENS}/members/chunk_{{chunk}}.json", chunk=range(ENSEMBLE_MEMBER_CHUNKS)),
+        scans=ensemble_chunks("scan"),
+        members=ensemble_chunks("members"),
     output:
         json=f"{ENS}/summary.json",
         members=f"{ENS}/members.csv",
@@ -127,8 +139,8 @@ rule ensemble:
     input:
         f"{ENS}/summary.json",
         f"{ENS}/report.md",
-        expand(
+        lambda w: expand(
             f"{RES}/figures/{{name}}.{{ext}}",
-            name=list(ENSEMBLE_FIGURES) if _CANDS is not None else [],
+            name=list(ENSEMBLE_FIGURES) if ensemble_counts()[0] else [],
             ext=("png", "pdf", "csv"),
         ),

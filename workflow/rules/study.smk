@@ -161,7 +161,7 @@ rule analyse_uncertainty:
     input:
         code=source_files("workflow/scripts/analyse_uncertainty.py"),
         design=rules.design_samples.output.csv,
-        chunks=expand(f"{STUDY}/uncertainty/chunk_{{chunk}}.csv", chunk=range(SAMPLE_CHUNKS)),
+        chunks=lambda w: expand(f"{STUDY}/uncertainty/chunk_{{chunk}}.csv", chunk=range(sample_chunks())),
         aircraft=f"{RES}/aircraft/{R}.json",
         analysis=LIMIT_CYCLE_SOURCE,
     output:
