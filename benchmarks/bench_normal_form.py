@@ -29,7 +29,8 @@ from pathlib import Path
 import numpy as np
 
 from wingrock.inputs import aircraft
-from wingrock.reduction import higher_order, normal_form
+from wingrock.reduction import normal_form
+from wingrock.theory import higher_order
 
 ROOT = Path(__file__).resolve().parents[1]
 #: The engine before its rewrite (the reduction by dense products of the whole polynomial at every degree).

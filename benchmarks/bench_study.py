@@ -11,7 +11,7 @@ one process, CPU time (``time.process_time``) per variant:
 * ``re-derived``: what the API offered before the parametric model, per variant: the data file's numbers
   replaced, Eq. 8 by :func:`wingrock.model.eom.derive_cubic` for the eigenvalue onset
   (:class:`wingrock.model.linear.Linearisation`), the full model's Taylor polynomial to orders 3 and 5
-  (:class:`wingrock.reduction.higher_order.AircraftNormalForm`) for p1 at the onset and the fifth-order amplitude.
+  (:class:`wingrock.theory.higher_order.AircraftNormalForm`) for p1 at the onset and the fifth-order amplitude.
 
 The one-time derivation of the parametric model is timed too. Both routes' numbers are compared (onset, p1,
 beta amplitude) on the re-derived variants. Prints a Markdown table and writes JSON to ``out.json`` (default
@@ -30,7 +30,7 @@ import numpy as np
 
 from wingrock.inputs import aircraft
 from wingrock.model import eom, linear, parametric
-from wingrock.reduction import higher_order
+from wingrock.theory import higher_order
 
 
 def with_numbers(ac: aircraft.Aircraft, numbers: dict[str, float]) -> aircraft.Aircraft:

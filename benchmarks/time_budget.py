@@ -19,7 +19,7 @@ import math
 import sys
 from pathlib import Path
 
-from wingrock.outputs.files import markdown_table, write_table
+from wingrock.files import markdown_table, write_table
 
 COLUMNS = ("rule", "jobs", "wall_s", "cpu_s", "max_rss_mb")
 #: The columns of Snakemake's benchmark files that are read.

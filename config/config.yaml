@@ -48,7 +48,7 @@ continuation:
   timeout_s: 600
   tolerance: 0.05
   sweep_deg: auto
-# Beyond the paper: the exact third order and the fifth order of the amplitude equation (wingrock.reduction.higher_order) are
+# Beyond the paper: the exact third order and the fifth order of the amplitude equation (wingrock.theory.higher_order) are
 # compared with the continued branch at this many of its points (each point is reduced at every order).
 theory:
   branch_points: 40

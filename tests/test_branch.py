@@ -58,7 +58,7 @@ def test_best_order_meets_the_accuracy_targets_on_the_builds_own_branch(pipeline
     simulation; orders.csv has every order's error and the convergence radius at each point."""
     import json
 
-    from wingrock.reduction import higher_order
+    from wingrock.theory import higher_order
 
     root = pipeline / "results" / "generic_fighter"
     summary = json.loads((root / "summary.json").read_text())
@@ -101,10 +101,9 @@ def test_a_wing_rock_band_is_followed_from_one_hopf_point_to_the_other():
     # Hopf points; the placed orbit range takes AUTO from the first to the second, and the default order of the
     # theory follows the branch over the whole band, where the cycle grows and shrinks to nothing again
     from wingrock.inputs import aircraft, angles
-    from wingrock.model import eom, parametric
+    from wingrock.model import eom, parametric, regime
     from wingrock.numerics import continuation
-    from wingrock.paper import regime
-    from wingrock.reduction import higher_order
+    from wingrock.theory import higher_order
 
     ac = aircraft.parse(Path(__file__).resolve().parent / "data" / "band_fighter.txt")
     model = parametric.ParametricModel.derive(ac, max(higher_order.ORDERS.values()))

@@ -8,10 +8,9 @@ import numpy as np
 import pytest
 
 from wingrock.inputs import aircraft
-from wingrock.model import characteristic, parametric
+from wingrock.model import characteristic, parametric, regime
+from wingrock.model.regime import N_SCAN
 from wingrock.model.states import LATERAL_Y_INDEX
-from wingrock.paper import regime
-from wingrock.paper.regime import N_SCAN
 from wingrock.studies import ensemble
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -11,12 +11,12 @@ from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq
 
+from wingrock.files import write_table
 from wingrock.inputs import aircraft
 from wingrock.model import eom
 from wingrock.model.linear import dutch_roll
 from wingrock.model.states import LATERAL_Y_INDEX
 from wingrock.numerics import continuation as C
-from wingrock.outputs.files import write_table
 
 C0 = 0.5  # radians: Hopf point of the test systems (28.6479 deg)
 ALPHA_RANGE = (20.0, 40.0)

@@ -154,7 +154,7 @@ def test_the_cubic_models_symmetric_cycle_drifts_at_the_rate_of_its_critical_mul
     exponential growth rate, measured here from the stored history independently of the rule, is ln|mu|/T of
     the critical multiplier there within 5 % (the multiplier's own rate is about 1 % of its period's rate: a
     wrong multiplier, angle or period would miss by far more)."""
-    from wingrock.outputs.files import read_table
+    from wingrock.files import read_table
 
     cubic = _summary(pipeline)["continuation"]["cubic"]
     lost = cubic["loses_stability"]

@@ -12,8 +12,8 @@ import sympy as sp
 from wingrock.inputs import aircraft
 from wingrock.model import eom, parametric
 from wingrock.numerics import codegen, continuation, responses, threshold
-from wingrock.reduction import higher_order
 from wingrock.studies import parameter_studies
+from wingrock.theory import higher_order
 
 ROOT = Path(__file__).resolve().parents[1]
 BAUTIN = ROOT / "tests" / "data" / "bautin_fighter.txt"

@@ -1,4 +1,4 @@
-"""Unit tests of wingrock.reduction.higher_order on constructed normal forms (no aircraft, no sympy derivation).
+"""Unit tests of wingrock.theory.higher_order on constructed normal forms (no aircraft, no sympy derivation).
 
 A :class:`wingrock.reduction.normal_form.NormalForm` is built directly from its coefficients, so the amplitude
 equation, the frequency and the harmonics are known exactly; stand-ins for an aircraft's normal forms give
@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from wingrock.model import eom
-from wingrock.reduction import higher_order
 from wingrock.reduction.normal_form import NormalForm, _basis
+from wingrock.theory import higher_order
 
 BETA, PHI, THETA = (eom.Y.index(s) for s in (eom.beta, eom.phi, eom.theta))
 

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from wingrock.errors import InputError
+from wingrock.files import read_table
 from wingrock.jsbsim import analysis, catalog, check, fdm, lateral, xml_model
-from wingrock.outputs.files import read_table
 
 #: The altitude of the tests' trims (ft), as in config/config.yaml.
 ALTITUDE_FT = 10000.0

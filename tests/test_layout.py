@@ -15,7 +15,23 @@ import wingrock
 from wingrock import pipeline
 
 PACKAGE = Path(wingrock.__file__).parent
-STAGES = ("inputs", "model", "paper", "reduction", "numerics", "studies", "outputs", "jsbsim")
+#: The stages from the bottom up: a module may import its own stage and those below it, never one above.
+LAYERS = (
+    "errors",
+    "files",
+    "inputs",
+    "reduction",
+    "model",
+    "paper",
+    "theory",
+    "numerics",
+    "studies",
+    "outputs",
+    "jsbsim",
+    "pipeline",
+)
+#: The subpackages among them (the others are single modules).
+STAGES = tuple(s for s in LAYERS if (PACKAGE / s).is_dir())
 MODULES = sorted(
     "wingrock." + ".".join(p.relative_to(PACKAGE).with_suffix("").parts)
     for p in PACKAGE.rglob("*.py")
@@ -25,7 +41,43 @@ MODULES = sorted(
 
 def test_the_package_is_grouped_by_stage():
     assert sorted(p.name for p in PACKAGE.iterdir() if p.is_dir() and (p / "__init__.py").exists()) == sorted(STAGES)
-    assert sorted(p.name for p in PACKAGE.glob("*.py")) == ["__init__.py", "errors.py", "pipeline.py"]
+    assert sorted(p.name for p in PACKAGE.glob("*.py")) == ["__init__.py", "errors.py", "files.py", "pipeline.py"]
+    assert {p.name.removesuffix(".py") for p in PACKAGE.iterdir() if p.name != "__init__.py"} >= set(LAYERS)
+
+
+def _stage(path):
+    """The layer of a module of the package (its subpackage, or itself at the top level)."""
+    return path.relative_to(PACKAGE).parts[0].removesuffix(".py")
+
+
+def test_no_module_imports_a_stage_above_its_own():
+    """The layers, import-linter's idea: each module imports (anywhere in it, functions included) only modules of
+    its own stage and of the stages below, so that the stages form no cycle."""
+    rank = {s: i for i, s in enumerate(LAYERS)}
+    upward = [
+        f"{path.relative_to(PACKAGE)} ({_stage(path)}) imports wingrock.{module}"
+        for path in sorted(PACKAGE.rglob("*.py"))
+        if path.name != "__init__.py" or path.parent != PACKAGE
+        for module in sorted(pipeline._imports(path))
+        if rank[module.split(".")[0]] > rank[_stage(path)]
+    ]
+    assert upward == []
+
+
+def test_the_layers_test_sees_an_upward_import(tmp_path, monkeypatch):
+    """The check above on a stand-in package: a model module importing the paper's stage is reported."""
+    fake = tmp_path / "wingrock"
+    (fake / "model").mkdir(parents=True)
+    (fake / "paper").mkdir()
+    (fake / "paper" / "regime.py").write_text("X = 1\n")
+    (fake / "model" / "eom.py").write_text("def f():\n    from wingrock.paper.regime import X\n    return X\n")
+    monkeypatch.setattr(pipeline, "PACKAGE_DIR", fake)
+    pipeline._imports.cache_clear()
+    try:
+        found = pipeline._imports(fake / "model" / "eom.py")
+    finally:
+        pipeline._imports.cache_clear()
+    assert found == {"paper.regime"} and LAYERS.index("paper") > LAYERS.index("model")
 
 
 @pytest.mark.parametrize("stage", STAGES)
@@ -71,10 +123,10 @@ def test_the_rules_list_nested_modules_by_relative_path():
     files = pipeline.source_files("workflow/scripts/analyse_theory.py")
     assert all(not os.path.isabs(f) and Path(f).is_file() for f in files)
     # imported by the script, and through it (higher_order imports the engine): both levels are followed
-    assert {os.path.relpath(PACKAGE / "reduction" / m) for m in ("higher_order.py", "normal_form.py")} <= set(files)
+    assert {os.path.relpath(PACKAGE / m) for m in ("theory/higher_order.py", "reduction/normal_form.py")} <= set(files)
     assert pipeline.source_files("outputs.figures") == sorted(
         os.path.relpath(PACKAGE / p)
-        for p in ("outputs/figures.py", "outputs/files.py", "paper/pitchfork.py", "reduction/orders.py")
+        for p in ("outputs/figures.py", "files.py", "paper/pitchfork.py", "reduction/orders.py")
     )
     with pytest.raises(ValueError, match="no module wingrock.figures"):
         pipeline.source_files("figures")
@@ -104,9 +156,9 @@ def test_the_imports_found_from_the_statements_are_those_of_the_whole_syntax_tre
     odd.write_text(
         '"""Usage:\n\n    from wingrock is a package\n"""\n'
         "from wingrock.model import (\n    eom,\n    linear,  # the Dutch roll\n)\n\n\ndef f():\n"
-        "    import wingrock.outputs.files\n"
+        "    import wingrock.files\n"
     )
-    expected = {"model.eom", "model.linear", "outputs.files"}  # "model" is a package, no file of its own
+    expected = {"model.eom", "model.linear", "files"}  # "model" is a package, no file of its own
     assert pipeline._imports(odd) == _imports_of_the_whole_tree(odd) == expected
 
 

@@ -15,7 +15,7 @@ spec.loader.exec_module(run)
 @pytest.mark.parametrize(
     ("name", "function"),
     [
-        ("wingrock.paper.regime.x_classify__mutmut_12", "wingrock.paper.regime.classify"),
+        ("wingrock.model.regime.x_classify__mutmut_12", "wingrock.model.regime.classify"),
         ("wingrock.studies.ensemble.xǁEnsembleǁ_tables__mutmut_3", "wingrock.studies.ensemble.Ensemble._tables"),
         ("wingrock.numerics.codegen.x__discard__mutmut_7", "wingrock.numerics.codegen._discard"),
     ],

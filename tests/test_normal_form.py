@@ -247,7 +247,7 @@ def test_tangent_of_a_random_system_with_a_damped_mode_matches_finite_difference
 def aircraft_order5():
     from wingrock.inputs import aircraft
     from wingrock.model import eom
-    from wingrock.reduction import higher_order
+    from wingrock.theory import higher_order
 
     model = higher_order.AircraftNormalForm(aircraft.parse("data/generic_fighter.txt"), order=5)
     nf31 = model.normal_form(31.0)

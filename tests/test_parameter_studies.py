@@ -19,8 +19,8 @@ import numpy as np
 import pytest
 
 from wingrock.model import parametric
-from wingrock.reduction import higher_order
 from wingrock.studies import parameter_studies as ps
+from wingrock.theory import higher_order
 
 VALIDITY = (20.0, 40.0)
 
@@ -588,7 +588,7 @@ def scan_of(x, model):
 
 
 def fake_evaluate(model, row, *, limit_cycle_deg, scan):
-    from wingrock.paper.regime import first_up
+    from wingrock.model.regime import first_up
 
     x = row[0]
     onset = first_up(scan.crossings)

@@ -9,9 +9,8 @@ import numpy as np
 import pytest
 
 from wingrock.inputs import aircraft
-from wingrock.model import eom, parametric
-from wingrock.paper import regime
-from wingrock.reduction import higher_order
+from wingrock.model import eom, parametric, regime
+from wingrock.theory import higher_order
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "data" / "generic_fighter.txt"

@@ -113,7 +113,7 @@ def test_a_simulation_job_gets_the_same_models_and_parameters_without_sympy(appe
         "from wingrock import pipeline\n"
         "from wingrock.inputs import aircraft\n"
         "from wingrock.numerics import compiled, responses, simulate\n"
-        "from wingrock.outputs import files\n"
+        "from wingrock import files\n"
         "from wingrock.paper import parameters\n"
         f"code = json.loads(open({str(path)!r}).read())\n"
         "m = compiled.Models.from_dict(code['models'])\n"

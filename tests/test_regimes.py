@@ -21,10 +21,10 @@ from builds import DEFAULT, FIGURES, REGIME_FIGURES, REPO_ROOT
 from builds import REGIME_AIRCRAFT as AIRCRAFT
 
 from wingrock.inputs import aircraft, angles
-from wingrock.model import eom, linear
+from wingrock.model import eom, linear, regime
 from wingrock.numerics import threshold
-from wingrock.paper import predict, regime
-from wingrock.reduction import higher_order as wingrock_theory
+from wingrock.paper import predict
+from wingrock.theory import higher_order as wingrock_theory
 
 
 @pytest.fixture(scope="module")

@@ -9,8 +9,8 @@ side. The probes are built from the module's constants, so they follow a deliber
 :func:`test_tolerances_are_the_documented_ones` pins the values themselves.
 """
 
+from wingrock.inputs.angles import angle_key
 from wingrock.outputs import report
-from wingrock.pipeline import angle_key
 
 #: Probe deviations as fractions of a tolerance: just inside and just outside.
 INSIDE, OUTSIDE = 0.99, 1.01

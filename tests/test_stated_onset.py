@@ -15,8 +15,7 @@ import pytest
 import sympy as sp
 
 from wingrock.inputs import aircraft
-from wingrock.model import eom, linear, parametric
-from wingrock.paper import regime
+from wingrock.model import eom, linear, parametric, regime
 
 DATA = "data/generic_fighter.txt"
 #: Sec. IV: "the onset of wing rock (mu = 0) in this case is alpha0 = 29.23 deg".

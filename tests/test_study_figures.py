@@ -18,10 +18,10 @@ import nbformat
 import numpy as np
 import pytest
 
+from wingrock.files import read_table, write_json, write_table
 from wingrock.inputs import aircraft
 from wingrock.model import parametric
 from wingrock.outputs import figures
-from wingrock.outputs.files import read_table, write_json, write_table
 from wingrock.outputs.notebooks import NOTEBOOK_DIR, execute_notebook
 from wingrock.studies import parameter_studies
 

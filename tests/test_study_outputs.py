@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 from builds import DEFAULT
 
+from wingrock.files import read_table
 from wingrock.inputs import aircraft
 from wingrock.model import parametric
-from wingrock.outputs.files import read_table
 from wingrock.studies import parameter_studies
 
 STUDY = f"{DEFAULT}/study"

@@ -1,4 +1,4 @@
-"""Tests of wingrock.reduction.higher_order and wingrock.paper.error_budget on the aircraft data (readings R1, R2)."""
+"""Tests of wingrock.theory.higher_order and wingrock.paper.error_budget on the aircraft data (readings R1, R2)."""
 
 import math
 
@@ -8,7 +8,7 @@ import pytest
 from wingrock.inputs import aircraft
 from wingrock.model import eom
 from wingrock.paper import bifurcation, error_budget
-from wingrock.reduction import higher_order
+from wingrock.theory import higher_order
 
 DATA = "data/generic_fighter.txt"
 

@@ -20,7 +20,7 @@ import numpy as np
 
 from wingrock.errors import InputError, one_line
 
-__all__ = ["source_files", "alpha0_grid", "angle_key", "chunk_count", "chunk", "step_error", "run_step", "log"]
+__all__ = ["source_files", "alpha0_grid", "chunk_count", "chunk", "step_error", "run_step", "log"]
 
 log = logging.getLogger("wingrock")
 
@@ -90,11 +90,6 @@ def alpha0_grid(grid: dict, validity: dict) -> np.ndarray:
     lo = validity["alpha0_min"] if grid["start_deg"] == "auto" else grid["start_deg"]
     hi = validity["alpha0_max"] if grid["stop_deg"] == "auto" else grid["stop_deg"]
     return np.linspace(lo, hi, grid["points"])
-
-
-def angle_key(alpha0_deg: float) -> str:
-    """Summary key of an angle of attack: one decimal ("29.1", "31.0")."""
-    return f"{alpha0_deg:.1f}"
 
 
 def chunk_count(items: int, per_chunk: int) -> int:

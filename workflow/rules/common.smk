@@ -4,9 +4,10 @@ from pathlib import Path
 
 from wingrock.inputs.aircraft import parse as parse_aircraft
 from wingrock.inputs.checks import check_at_start
-from wingrock.outputs.files import read_json
+from wingrock.files import read_json
 from wingrock.outputs.notebooks import figure_parameters
-from wingrock.pipeline import angle_key, chunk_count, source_files
+from wingrock.inputs.angles import angle_key
+from wingrock.pipeline import chunk_count, source_files
 
 # Before any job: the whole configuration (schema, paths, angles against the validity range), the aircraft file
 # for every reading; a bad input stops here with one line naming file and line (or --config) and value, and

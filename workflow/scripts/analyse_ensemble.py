@@ -2,9 +2,9 @@
 
 import numpy as np
 
+from wingrock.files import read_json, read_table, write_json, write_table
 from wingrock.inputs import aircraft
 from wingrock.model import parametric
-from wingrock.outputs.files import read_json, read_table, write_json, write_table
 from wingrock.pipeline import log, run_step
 from wingrock.studies import ensemble
 

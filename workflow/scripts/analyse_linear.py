@@ -3,10 +3,9 @@ onset (summary part)."""
 
 import math
 
+from wingrock.files import read_json, write_json
 from wingrock.inputs import aircraft
-from wingrock.model import eom, linear
-from wingrock.outputs.files import read_json, write_json
-from wingrock.paper import regime
+from wingrock.model import eom, linear, regime
 from wingrock.pipeline import alpha0_grid, log, run_step
 
 

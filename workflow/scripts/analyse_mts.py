@@ -5,11 +5,12 @@ import math
 
 import numpy as np
 
+from wingrock.files import read_json, write_json, write_table
 from wingrock.inputs import aircraft, angles
-from wingrock.model import eom, linear
-from wingrock.outputs.files import read_json, write_json, write_table
-from wingrock.paper import analytic, mts, predict, regime
-from wingrock.pipeline import alpha0_grid, angle_key, log, run_step
+from wingrock.inputs.angles import angle_key
+from wingrock.model import eom, linear, regime
+from wingrock.paper import analytic, mts, predict
+from wingrock.pipeline import alpha0_grid, log, run_step
 
 
 def main(sm):

@@ -1,8 +1,8 @@
 """Rule analyse_sensitivity: exact derivatives of the onset, of p1 and of the fifth-order beta amplitude with
 respect to every number of the data file (sensitivity.csv ranked by the onset's, sensitivity.json)."""
 
+from wingrock.files import read_json, write_json, write_table
 from wingrock.model import parametric
-from wingrock.outputs.files import read_json, write_json, write_table
 from wingrock.pipeline import log, run_step
 from wingrock.studies import parameter_studies
 

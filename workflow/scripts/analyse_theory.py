@@ -6,13 +6,14 @@ the fifth-order time history at the limit-cycle angle."""
 
 import numpy as np
 
+from wingrock.files import read_json, read_table, write_json, write_table
 from wingrock.inputs import aircraft
+from wingrock.inputs.angles import angle_key
 from wingrock.model import eom
 from wingrock.numerics import compiled
-from wingrock.outputs.files import read_json, read_table, write_json, write_table
 from wingrock.paper import predict
-from wingrock.pipeline import angle_key, log, run_step
-from wingrock.reduction import higher_order
+from wingrock.pipeline import log, run_step
+from wingrock.theory import higher_order
 
 #: Length of the stored fifth-order history (s): what Fig. 6 shows, with margin.
 HISTORY_S = 60.0

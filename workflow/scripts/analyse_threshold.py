@@ -6,11 +6,11 @@ summary.json). Without a subcritical onset both say there is none."""
 
 import numpy as np
 
+from wingrock.files import read_json, read_table, write_json, write_table
 from wingrock.inputs import aircraft
 from wingrock.numerics import compiled, responses, threshold
-from wingrock.outputs.files import read_json, read_table, write_json, write_table
 from wingrock.pipeline import log, run_step
-from wingrock.reduction import higher_order
+from wingrock.theory import higher_order
 
 #: Theories tabulated beside AUTO's threshold.
 THEORIES = ("fifth_order", higher_order.BEST)

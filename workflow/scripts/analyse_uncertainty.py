@@ -2,8 +2,8 @@
 quantiles, regime probabilities, causes of missing results, the censored onsets and Sobol' indices over every
 block, with standard errors."""
 
+from wingrock.files import read_table, write_json, write_table
 from wingrock.inputs import aircraft
-from wingrock.outputs.files import read_table, write_json, write_table
 from wingrock.pipeline import log, run_step
 from wingrock.studies import parameter_studies
 

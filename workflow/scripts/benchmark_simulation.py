@@ -2,10 +2,10 @@
 
 import math
 
+from wingrock.files import write_json
 from wingrock.inputs import aircraft
 from wingrock.model import eom
 from wingrock.numerics import compiled, simulate
-from wingrock.outputs.files import write_json
 from wingrock.pipeline import log, run_step
 
 

@@ -9,9 +9,9 @@ import math
 
 import numpy as np
 
-from wingrock.outputs.files import read_json, read_table, write_json, write_table
+from wingrock.files import read_json, read_table, write_json, write_table
+from wingrock.model.regime import longest_run
 from wingrock.paper.parameters import Parameters
-from wingrock.paper.regime import longest_run
 from wingrock.pipeline import log, run_step
 
 #: Columns of comparison.csv.

@@ -4,10 +4,10 @@ Without an onset there is no branch to follow: the files are written empty (head
 says so. A subcritical branch (p1 > 0) is the unstable one, followed below the onset.
 """
 
+from wingrock.files import read_json, write_json, write_table
 from wingrock.inputs import aircraft
 from wingrock.model import eom
 from wingrock.numerics import continuation, floquet
-from wingrock.outputs.files import read_json, write_json, write_table
 from wingrock.pipeline import log, run_step
 
 #: Columns of branch.csv: the states whose amplitudes and means are tabulated.

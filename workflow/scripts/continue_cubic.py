@@ -8,11 +8,11 @@ summary says so.
 
 import numpy as np
 
+from wingrock.files import read_json, read_table, write_json, write_table
 from wingrock.inputs import aircraft
 from wingrock.model import eom
 from wingrock.model.states import LATERAL_X_INDEX, X_NAMES
 from wingrock.numerics import compiled, continuation, floquet, responses, shooting
-from wingrock.outputs.files import read_json, read_table, write_json, write_table
 from wingrock.pipeline import log, run_step
 
 #: Columns of cubic_branch.csv: every state's amplitude and mean (the means of beta and phi vanish on the

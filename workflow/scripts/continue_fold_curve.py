@@ -4,10 +4,10 @@ is off, the map has no such Bautin point or the normal form has no fold there)."
 
 import sympy as sp
 
+from wingrock.files import read_json, write_table
 from wingrock.inputs import aircraft
 from wingrock.model import eom, parametric
 from wingrock.numerics import continuation
-from wingrock.outputs.files import read_json, write_table
 from wingrock.pipeline import log, run_step
 from wingrock.studies import parameter_studies
 

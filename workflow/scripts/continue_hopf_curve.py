@@ -3,10 +3,10 @@ range of P (hopf_curve.csv; header only when the check is off or there is no Hop
 
 import sympy as sp
 
+from wingrock.files import read_json, write_table
 from wingrock.inputs import aircraft
 from wingrock.model import eom, parametric
 from wingrock.numerics import continuation
-from wingrock.outputs.files import read_json, write_table
 from wingrock.pipeline import log, run_step
 from wingrock.studies import parameter_studies
 

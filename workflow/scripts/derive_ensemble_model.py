@@ -1,8 +1,8 @@
 """Rule derive_ensemble_model: the parametric model of the union of every declared candidate's terms."""
 
+from wingrock.files import write_json
 from wingrock.inputs import aircraft
 from wingrock.model import parametric
-from wingrock.outputs.files import write_json
 from wingrock.pipeline import log, run_step
 
 

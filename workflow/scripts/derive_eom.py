@@ -2,9 +2,9 @@
 
 import time
 
+from wingrock.files import write_json
 from wingrock.inputs import aircraft
 from wingrock.model import eom
-from wingrock.outputs.files import write_json
 from wingrock.pipeline import log, run_step
 
 

@@ -1,8 +1,8 @@
 """Rule derive_model: the parametric model of the selected reading (wingrock.model.parametric), once per aircraft."""
 
+from wingrock.files import write_json
 from wingrock.inputs import aircraft
 from wingrock.model import parametric
-from wingrock.outputs.files import write_json
 from wingrock.pipeline import log, run_step
 from wingrock.studies import parameter_studies
 

@@ -2,7 +2,7 @@
 
 import time
 
-from wingrock.outputs.files import write_json
+from wingrock.files import write_json
 from wingrock.paper import mts
 from wingrock.pipeline import log, run_step
 

@@ -1,9 +1,9 @@
 """Rule design_samples: Saltelli's design of the declared uncertainties (data file [uncertainty] and the
 configuration) on a scrambled Sobol' sequence: design.csv, one row per variant."""
 
+from wingrock.files import read_json, write_table
 from wingrock.inputs import aircraft
 from wingrock.model import parametric
-from wingrock.outputs.files import read_json, write_table
 from wingrock.pipeline import log, run_step
 from wingrock.studies import parameter_studies
 

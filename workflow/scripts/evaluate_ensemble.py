@@ -1,8 +1,8 @@
 """Rule evaluate_ensemble: the nonlinear results of one chunk of the members that need them."""
 
+from wingrock.files import read_json, read_table, write_json
 from wingrock.inputs import aircraft
 from wingrock.model import parametric
-from wingrock.outputs.files import read_json, read_table, write_json
 from wingrock.pipeline import log, run_step
 from wingrock.studies import ensemble
 

@@ -3,8 +3,8 @@ beta amplitude over alpha0)."""
 
 import numpy as np
 
+from wingrock.files import read_json, write_json
 from wingrock.model import parametric
-from wingrock.outputs.files import read_json, write_json
 from wingrock.pipeline import chunk, log, run_step
 from wingrock.studies import parameter_studies
 

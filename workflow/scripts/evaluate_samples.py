@@ -1,7 +1,7 @@
 """Rule evaluate_samples: one chunk of the design's variants (onset, regime, p1, fifth-order limit cycle)."""
 
+from wingrock.files import read_json, read_table, write_table
 from wingrock.model import parametric
-from wingrock.outputs.files import read_json, read_table, write_table
 from wingrock.pipeline import chunk, log, run_step
 from wingrock.studies import parameter_studies
 

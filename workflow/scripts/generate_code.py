@@ -1,10 +1,10 @@
 """Rule generate_code: the compiled right-hand sides of both models and the sources of the MTS parameters of
 one reading, so that the simulate_case jobs need no sympy (and find both fields compiled in the cache)."""
 
+from wingrock.files import read_json, write_json
 from wingrock.inputs import aircraft
 from wingrock.model import eom
 from wingrock.numerics import compiled
-from wingrock.outputs.files import read_json, write_json
 from wingrock.paper import mts, predict
 from wingrock.pipeline import log, run_step
 

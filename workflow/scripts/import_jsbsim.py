@@ -1,7 +1,7 @@
 """Rule import_jsbsim: the aircraft's aerodynamics from its XML and its open-loop variant (wingrock.jsbsim)."""
 
+from wingrock.files import write_json
 from wingrock.jsbsim import analysis
-from wingrock.outputs.files import write_json
 from wingrock.pipeline import log, run_step
 
 

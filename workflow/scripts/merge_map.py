@@ -4,8 +4,8 @@ checks of the onset curve and of the fold of cycles against AUTO (map.json)."""
 
 import numpy as np
 
+from wingrock.files import read_json, read_table, write_json, write_table
 from wingrock.model import parametric
-from wingrock.outputs.files import read_json, read_table, write_json, write_table
 from wingrock.pipeline import log, run_step
 from wingrock.studies import parameter_studies
 

@@ -1,6 +1,6 @@
 """Rule merge_summary: merge the summary parts of every step for one reading."""
 
-from wingrock.outputs.files import read_json, write_json
+from wingrock.files import read_json, write_json
 from wingrock.pipeline import run_step
 
 

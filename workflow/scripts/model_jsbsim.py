@@ -4,8 +4,8 @@ of the paper's frame (tables, fit) and of the extended frame (tables) (wingrock.
 
 import numpy as np
 
+from wingrock.files import read_json, write_json, write_table
 from wingrock.jsbsim import analysis, fdm
-from wingrock.outputs.files import read_json, write_json, write_table
 from wingrock.pipeline import log, run_step
 
 

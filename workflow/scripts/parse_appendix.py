@@ -1,7 +1,7 @@
 """Rule parse_appendix: the aircraft data file, one reading -> results/<aircraft>/aircraft/<reading>.json."""
 
+from wingrock.files import write_json
 from wingrock.inputs import aircraft
-from wingrock.outputs.files import write_json
 from wingrock.pipeline import log, run_step
 
 

@@ -4,8 +4,8 @@ from pathlib import Path
 
 import numpy as np
 
+from wingrock.files import read_json, read_table, write_table
 from wingrock.jsbsim import figures
-from wingrock.outputs.files import read_json, read_table, write_table
 from wingrock.pipeline import run_step
 
 

@@ -2,11 +2,12 @@
 
 import numpy as np
 
+from wingrock.files import read_json, write_json, write_table
 from wingrock.inputs import aircraft
+from wingrock.inputs.angles import angle_key
 from wingrock.numerics import compiled, responses
-from wingrock.outputs.files import read_json, write_json, write_table
 from wingrock.paper.parameters import Parameters
-from wingrock.pipeline import angle_key, log, run_step
+from wingrock.pipeline import log, run_step
 
 #: Analytic histories stored beside the simulated ones.
 ANALYTIC = ("beta", "phi", "theta", "A1", "A3", "C", "C_small_modulus", "phi_amp", "theta_offset")

@@ -2,10 +2,10 @@
 fifth-order beta amplitude, at the amplitudes' angle (ensemble/extremes.json), so that the spread the report
 gives is not only the theory's."""
 
+from wingrock.files import read_json, write_json
 from wingrock.inputs import aircraft
 from wingrock.model import parametric
 from wingrock.numerics import compiled, responses
-from wingrock.outputs.files import read_json, write_json
 from wingrock.pipeline import log, run_step
 from wingrock.studies import ensemble
 

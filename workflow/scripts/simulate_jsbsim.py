@@ -1,7 +1,7 @@
 """Rule simulate_jsbsim: JSBSim's open-loop simulation from its trim at one angle (wingrock.jsbsim)."""
 
+from wingrock.files import read_json, write_json, write_table
 from wingrock.jsbsim import analysis, fdm
-from wingrock.outputs.files import read_json, write_json, write_table
 from wingrock.pipeline import log, run_step
 
 #: Samples kept of the simulation (every second step of JSBSim's 120 Hz).

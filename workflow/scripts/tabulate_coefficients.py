@@ -3,9 +3,9 @@ simulated angles (Markdown)."""
 
 import math
 
+from wingrock.files import read_json, write_table
 from wingrock.inputs import aircraft
 from wingrock.model import eom
-from wingrock.outputs.files import read_json, write_table
 from wingrock.pipeline import alpha0_grid, run_step
 
 

@@ -3,8 +3,8 @@ project's two frames, the Hopf points refined by trimming at the crossings, and 
 
 import numpy as np
 
+from wingrock.files import read_json, write_json, write_table
 from wingrock.jsbsim import analysis, fdm, lateral
-from wingrock.outputs.files import read_json, write_json, write_table
 from wingrock.pipeline import log, run_step
 
 FRAMES = {"jsbsim": "jsbsim", "extended": frozenset(lateral.TERMS), "paper": frozenset()}

@@ -1,7 +1,7 @@
 """Rule write_ensemble_report: the ensemble of readings for a reader (ensemble/report.md)."""
 
+from wingrock.files import read_json
 from wingrock.outputs import report
-from wingrock.outputs.files import read_json
 from wingrock.pipeline import run_step
 
 

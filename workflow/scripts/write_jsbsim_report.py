@@ -2,8 +2,8 @@
 
 from pathlib import Path
 
+from wingrock.files import read_json, write_json
 from wingrock.jsbsim import report
-from wingrock.outputs.files import read_json, write_json
 from wingrock.pipeline import run_step
 
 

@@ -1,8 +1,8 @@
 """Rule write_report: the report of the aircraft (its regime, its numbers, stated results beside ours)."""
 
+from wingrock.files import read_json
 from wingrock.inputs import aircraft
 from wingrock.outputs import report
-from wingrock.outputs.files import read_json
 from wingrock.pipeline import run_step
 
 

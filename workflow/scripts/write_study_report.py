@@ -1,7 +1,7 @@
 """Rule write_study_report: the parameter studies for a reader (study/report.md)."""
 
+from wingrock.files import read_json
 from wingrock.outputs import report
-from wingrock.outputs.files import read_json
 from wingrock.pipeline import run_step
 
 

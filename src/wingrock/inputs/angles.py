@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 
 __all__ = [
+    "angle_key",
     "FIGURE_KEYS",
     "OFFSETS_DEG",
     "NO_ONSET_FRACTIONS",
@@ -115,7 +116,7 @@ def _orbit_range(onset, upward, validity, end=None):
 
 
 def place(config: dict, stated: dict, regime: dict, validity) -> dict:
-    """All angles of one aircraft and reading from the configuration and the regime (:mod:`wingrock.paper.regime`).
+    """All angles of one aircraft and reading from the configuration and the regime (:mod:`wingrock.model.regime`).
 
     ``config`` holds ``figure_angles`` (stable_deg, unstable_deg, limit_cycle_deg), ``cases_deg`` (extra
     simulated angles) and ``continuation`` (``sweep_deg``, ``orbit_range_deg``: lists or ``auto``).
@@ -142,3 +143,8 @@ def place(config: dict, stated: dict, regime: dict, validity) -> dict:
             else [float(a) for a in cont["orbit_range_deg"]]
         )
     return {**figure, "source": source, "cases_deg": cases, "sweep_deg": sweep, "orbit_range_deg": orbit}
+
+
+def angle_key(alpha0_deg: float) -> str:
+    """Summary key of an angle of attack: one decimal ("29.1", "31.0")."""
+    return f"{alpha0_deg:.1f}"

@@ -20,6 +20,7 @@ from pathlib import Path
 
 from wingrock.errors import InputError
 from wingrock.inputs import aircraft
+from wingrock.inputs.cache import CACHE_ENV, default_cache_dir
 from wingrock.inputs.config import SCHEMA, Sources, coerce_numbers, load_schema, lookup, validate
 
 __all__ = [
@@ -240,16 +241,14 @@ def _file_in_the_way(path: Path) -> Path | None:
 
 
 def check_cache_dir(path=None) -> Path:
-    """The compile cache folder (``path``, default :func:`wingrock.numerics.codegen.default_cache_dir`),
+    """The compile cache folder (``path``, default :func:`wingrock.inputs.cache.default_cache_dir`),
     created if missing; raise :class:`InputError` if it cannot be a folder this user writes to, before a job
     needs it: one line naming ``$WINGROCK_CACHE_DIR`` (or the default's origin), the fix (remove the file in
     the way, or set ``$WINGROCK_CACHE_DIR`` to another folder) and the folder with the system's reason."""
-    from wingrock.numerics import codegen
-
-    path = Path(path) if path is not None else codegen.default_cache_dir()
+    path = Path(path) if path is not None else default_cache_dir()
     where = (
-        f"environment variable {codegen.CACHE_ENV}"
-        if os.environ.get(codegen.CACHE_ENV)
+        f"environment variable {CACHE_ENV}"
+        if os.environ.get(CACHE_ENV)
         else "the compile cache ($XDG_CACHE_HOME or ~/.cache)"
     )
     try:
@@ -261,7 +260,7 @@ def check_cache_dir(path=None) -> Path:
         fix = f"remove the file {blocker} or set" if blocker is not None else "make it writable or set"
         raise InputError(
             where,
-            f"the compile cache must be a folder this user can write to; {fix} {codegen.CACHE_ENV} to another folder",
+            f"the compile cache must be a folder this user can write to; {fix} {CACHE_ENV} to another folder",
             f"{path}: {err.strerror or err}",
         ) from None
     return path

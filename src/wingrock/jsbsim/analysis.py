@@ -232,7 +232,8 @@ def frame_models(study: Study, alpha0_deg: float, reference_deg: float, sim: dic
     from wingrock.inputs import aircraft
     from wingrock.jsbsim import fit, motion
     from wingrock.model import parametric
-    from wingrock.reduction import higher_order, orders
+    from wingrock.reduction import orders
+    from wingrock.theory import higher_order
 
     trim, reference = study.trim(alpha0_deg), study.trim(reference_deg)
     fitted = fit.fit_moments(study.aero, trim, reference)

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import math
 
+from wingrock.files import markdown_table
 from wingrock.jsbsim import catalog
-from wingrock.outputs.files import markdown_table
 
 __all__ = ["summary", "report"]
 

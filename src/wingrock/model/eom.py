@@ -26,7 +26,7 @@ import sympy as sp
 
 from wingrock.inputs.aircraft import MODEL_SCALARS, Aircraft
 from wingrock.model import expressions, series, states
-from wingrock.paper.parameters import ROOTS, frequency
+from wingrock.model.regime import ROOTS, frequency
 
 __all__ = [
     "a0",

@@ -13,8 +13,8 @@ import numpy as np
 import sympy as sp
 
 from wingrock.model import eom
+from wingrock.model.regime import N_SCAN, first_up
 from wingrock.model.states import LATERAL_X_INDEX
-from wingrock.paper.regime import N_SCAN, first_up
 
 __all__ = ["crossings", "first_crossing", "dutch_roll", "Linearisation"]
 

@@ -19,7 +19,7 @@ differentiation gives the exact derivatives of the coefficients with respect to 
 
 On that polynomial the module evaluates what a parameter study needs: the Dutch-roll eigenvalue and the
 onset (its real part crossing zero, a Hopf point), the exact third-order p1 there (equal to the first
-Lyapunov coefficient), the regime (:func:`wingrock.paper.regime.classify`), the fifth-order limit cycle
+Lyapunov coefficient), the regime (:func:`wingrock.model.regime.classify`), the fifth-order limit cycle
 (:mod:`wingrock.reduction.normal_form`), and their exact derivatives with respect to every number:
 
     d alpha0*/d P = -(d Re lambda/d P) / (d Re lambda/d alpha0)      (implicit-function theorem)
@@ -37,8 +37,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wingrock.inputs.aircraft import MODEL_SCALARS, Aircraft
+from wingrock.model.regime import N_SCAN
 from wingrock.model.states import LATERAL_Y_INDEX, Y_NAMES
-from wingrock.paper.regime import N_SCAN
 from wingrock.reduction import normal_form
 
 __all__ = [
@@ -495,10 +495,10 @@ def evaluate(
     scan: Onsets | None = None,
 ) -> Variant:
     """Onset, regime, p1 at the onset and (``fifth``) the fifth-order limit cycle at ``limit_cycle_deg``
-    for the numbers ``P`` (default: nominal). The regime is :func:`wingrock.paper.regime.classify`'s on the scan
+    for the numbers ``P`` (default: nominal). The regime is :func:`wingrock.model.regime.classify`'s on the scan
     (``scan``: :func:`onsets` of ``P``, computed when not given), with mu = 2 Re lambda_DR (the exact
     theory's) and the exact p1."""
-    from wingrock.paper import regime
+    from wingrock.model import regime
 
     P = model.nominal if P is None else np.asarray(P, dtype=float)
     scan = onsets(model, P) if scan is None else scan
@@ -562,7 +562,7 @@ def sensitivities(model: ParametricModel, P=None, *, limit_cycle_deg: float | No
     instability, the onset's stand-in; with its value and angle under "values"."""
     from scipy.optimize import minimize_scalar
 
-    from wingrock.paper import regime
+    from wingrock.model import regime
 
     P = model.nominal if P is None else np.asarray(P, dtype=float)
     out = {"values": {}, "onset_deg": None, "p1": None, "beta_amp": None, "margin": None}

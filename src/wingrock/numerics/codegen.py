@@ -44,6 +44,7 @@ from pathlib import Path
 import numpy as np
 
 from wingrock.errors import one_line
+from wingrock.inputs.cache import CACHE_ENV, default_cache_dir  # re-exported: the folder of the compiled code
 
 __all__ = [
     "SIGNATURE",
@@ -63,8 +64,6 @@ log = logging.getLogger(__name__)
 
 #: numba signature of every generated right-hand side: dy/dt = rhs(t, y, p).
 SIGNATURE = "float64[:](float64, float64[:], float64[:])"
-#: Environment variable that overrides :func:`default_cache_dir`.
-CACHE_ENV = "WINGROCK_CACHE_DIR"
 
 
 @dataclass(frozen=True)
@@ -223,14 +222,6 @@ def _intact(text: str) -> bool:
 
 class DamagedCodeError(ValueError):
     """A recorded source that does not match its recorded digest: the build's own record is damaged."""
-
-
-def default_cache_dir() -> Path:
-    """``$WINGROCK_CACHE_DIR``, else ``$XDG_CACHE_HOME/wingrock/rhs``, else ``~/.cache/wingrock/rhs``:
-    one folder per user and machine, outside the clone, shared by every build and job."""
-    if os.environ.get(CACHE_ENV):
-        return Path(os.environ[CACHE_ENV])
-    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "wingrock" / "rhs"
 
 
 def _code_of(func) -> str:

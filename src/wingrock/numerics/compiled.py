@@ -55,7 +55,7 @@ class Models:
     @classmethod
     def derive(cls, ac: Aircraft, cubic, cache_dir=None) -> Models:
         """Both fields of ``ac`` and its :class:`wingrock.model.eom.CubicModel` ``cubic`` through
-        :func:`wingrock.numerics.codegen.compile_rhs`; ``cache_dir`` defaults to :func:`wingrock.numerics.codegen.default_cache_dir`."""
+        :func:`wingrock.numerics.codegen.compile_rhs`; ``cache_dir`` defaults to :func:`wingrock.inputs.cache.default_cache_dir`."""
         from wingrock.model import eom  # sympy: only the generator needs it, never a simulation job
 
         cache_dir = cache_dir or codegen.default_cache_dir()

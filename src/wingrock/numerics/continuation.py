@@ -304,7 +304,7 @@ class ContinuationResult:
 
     def columns(self, amplitudes=None, means=None) -> dict[str, np.ndarray]:
         """One entry per orbit under :func:`branch_columns` for the states in ``amplitudes`` and ``means``
-        (default: all states), for :func:`wingrock.outputs.files.write_table`."""
+        (default: all states), for :func:`wingrock.files.write_table`."""
         amplitudes = list(self.states if amplitudes is None else amplitudes)
         means = list(self.states if means is None else means)
         values = [

@@ -9,7 +9,7 @@ and _first_max do the same so that a NaN propagates (or not) as in scipy.
 
 :func:`integrate` is compiled once for every right-hand side (a first-class function argument of
 signature :data:`wingrock.numerics.codegen.SIGNATURE`) and cached on disk by numba once per machine: in the compile
-cache of :func:`wingrock.numerics.codegen.default_cache_dir`, in a folder named by a hash of this file, which every
+cache of :func:`wingrock.inputs.cache.default_cache_dir`, in a folder named by a hash of this file, which every
 clone of the same version shares; a damaged entry there is compiled again
 (:func:`wingrock.numerics.codegen.heal_numba_cache`).  The port follows the scipy release :data:`SCIPY_VERSION`;
 another installed scipy gives a :class:`ScipyVersionWarning` on import.

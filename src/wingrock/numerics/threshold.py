@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 from wingrock.numerics import responses
-from wingrock.reduction.higher_order import branch_legs
+from wingrock.theory.higher_order import branch_legs
 
 __all__ = [
     "CHECK_FRACTIONS",
@@ -65,7 +65,7 @@ OUTCOMES = ("trim", "wing_rock", "departure", "undecided")
 def unstable_cycle(branch: dict, regime: str, hopf_deg: float | None) -> dict | None:
     """The threshold along alpha0 from AUTO's branch (``branch``: branch.csv, in the order continued from the
     Hopf point ``hopf_deg``): the unstable orbits of the leg from the Hopf point to the first fold (leg 0 of
-    :func:`wingrock.reduction.higher_order.branch_legs`), sorted by alpha0, with the beta amplitude of the stable
+    :func:`wingrock.theory.higher_order.branch_legs`), sorted by alpha0, with the beta amplitude of the stable
     orbit past the fold at the same angle (nan where the branch has none there), the fold and the Hopf point.
     None unless the regime is subcritical and that leg is unstable."""
     a = np.asarray(branch["alpha0_deg"], dtype=float)

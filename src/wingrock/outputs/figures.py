@@ -17,7 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402 - after selecting the Agg backend
 import numpy as np  # noqa: E402
 
-from wingrock.outputs.files import read_table, write_table  # noqa: E402,F401 - the notebooks read and write tables here
+from wingrock.files import read_table, write_table  # noqa: E402,F401 - the notebooks read and write tables here
 from wingrock.paper.pitchfork import branches  # noqa: E402
 from wingrock.reduction import orders as theory_orders  # noqa: E402 - light: no sympy
 

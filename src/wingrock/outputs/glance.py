@@ -14,8 +14,8 @@ import argparse
 import json
 from pathlib import Path
 
-from wingrock.outputs.files import markdown_table
-from wingrock.pipeline import angle_key
+from wingrock.files import markdown_table
+from wingrock.inputs.angles import angle_key
 
 __all__ = ["BEGIN", "END", "table", "section", "rewrite", "main"]
 

@@ -12,8 +12,8 @@ decided by stated rules, never by hand:
 
 from __future__ import annotations
 
-from wingrock.outputs.files import markdown_table
-from wingrock.pipeline import angle_key
+from wingrock.files import markdown_table
+from wingrock.inputs.angles import angle_key
 from wingrock.reduction import orders as theory_orders
 
 __all__ = [

@@ -13,10 +13,10 @@ from __future__ import annotations
 import builtins
 import math
 
-__all__ = ["ROOTS", "NAMESPACE", "frequency", "Parameters"]
+from wingrock.model.regime import ROOTS, frequency
 
-#: Coefficients whose sources give their square: omega1, Omega are its root (nan where it is negative).
-ROOTS = ("omega1", "Omega")
+__all__ = ["NAMESPACE", "Parameters"]
+
 #: The globals of a function lambdify generates for module "math" (its translations included).
 NAMESPACE = {
     **{n: getattr(math, n) for n in dir(math) if not n.startswith("_")},
@@ -27,11 +27,6 @@ NAMESPACE = {
     "builtins": builtins,
     "range": range,
 }
-
-
-def frequency(square: float) -> float:
-    """A frequency from its square (omega1, Omega): the root, nan where the square is negative (no oscillation)."""
-    return math.sqrt(square) if square >= 0 else math.nan
 
 
 def _function(source: str):

@@ -18,8 +18,9 @@ import sympy as sp
 from wingrock.inputs.aircraft import Aircraft
 from wingrock.model import eom
 from wingrock.model.linear import Linearisation, first_crossing
+from wingrock.model.regime import ROOTS
 from wingrock.paper import analytic, bifurcation, mts
-from wingrock.paper.parameters import ROOTS, Parameters
+from wingrock.paper.parameters import Parameters
 
 __all__ = ["COLUMNS", "sources", "Predictor"]
 

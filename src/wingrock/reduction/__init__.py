@@ -1,1 +1,2 @@
-"""The general reduction engine (Hopf normal form to any order) and the higher-order wing-rock theory."""
+"""The general reduction engine: the Hopf normal form of any polynomial system to any odd order, and the
+names of the theory's orders."""

@@ -1,6 +1,6 @@
 """The orders of the theory beyond the paper, their keys and their labels, without imports.
 
-:mod:`wingrock.reduction.higher_order` computes them (and re-exports these names); the outputs
+:mod:`wingrock.theory.higher_order` computes them (and re-exports these names); the outputs
 (:mod:`wingrock.outputs.figures`, :mod:`wingrock.outputs.report`) label them from here, so that drawing a
 figure or writing a report does not import the reduction (sympy).
 """
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 __all__ = ["ORDERS", "BEST", "RESUMMATION", "TOLERANCES", "pade_degrees", "LABELS", "NAMES"]
 
-#: Orders of the theory summarised by :func:`wingrock.reduction.higher_order.theory_summary` (the paper's MTS is
+#: Orders of the theory summarised by :func:`wingrock.theory.higher_order.theory_summary` (the paper's MTS is
 #: "paper"): summary key -> order.
 ORDERS = {
     "third_order": 3,
@@ -30,7 +30,7 @@ TOLERANCES = {"within_1pct_deg": 0.01, "within_3pct_deg": 0.03, "within_5pct_deg
 
 def pade_degrees(order: int) -> tuple[int, int]:
     """(L, M) of the Pade approximant [L/M] in u = A^2 of the amplitude equation of ``order``: its K = (order - 1)/2
-    coefficients of u^1..u^K give L = ceil(K/2), M = floor(K/2) (:func:`wingrock.reduction.higher_order.pade_cycles`)."""
+    coefficients of u^1..u^K give L = ceil(K/2), M = floor(K/2) (:func:`wingrock.theory.higher_order.pade_cycles`)."""
     K = (order - 1) // 2
     return K - K // 2, K // 2
 

@@ -29,8 +29,8 @@ import numpy as np
 from wingrock.inputs.aircraft import SYMBOLS, Candidates
 from wingrock.model import characteristic, parametric
 from wingrock.model.parametric import ParametricModel
+from wingrock.model.regime import N_SCAN
 from wingrock.model.states import LATERAL_Y_INDEX
-from wingrock.paper.regime import N_SCAN
 
 __all__ = [
     "RESULTS",

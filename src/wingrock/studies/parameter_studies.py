@@ -13,7 +13,7 @@ many vectors of the data file's numbers, with no sympy:
   amplitude over (P, alpha0). At a Bautin point with p5 < 0 a fold of cycles (a saddle-node of limit
   cycles) is born on the subcritical side: there the stable large cycle coexists with the stable trim, the
   hysteresis of a dangerous onset (Kuznetsov, Elements of Applied Bifurcation Theory, Sec. 8.3). The
-  normal form's fold of cycles (:func:`wingrock.reduction.higher_order.fold` of each variant) bounds that
+  normal form's fold of cycles (:func:`wingrock.theory.higher_order.fold` of each variant) bounds that
   bistable band below the onset curve; :func:`fold_start` places AUTO's two-parameter continuation of it and
   :func:`fold_check` and :func:`bistable_band` compare the two and describe the band.
 * :func:`design`, :func:`evaluate_rows` and :func:`analyse_samples`: uncertainty propagation of declared
@@ -33,7 +33,7 @@ import numpy as np
 
 from wingrock.model import parametric
 from wingrock.model.parametric import ParametricModel
-from wingrock.paper.regime import REGIMES
+from wingrock.model.regime import REGIMES
 
 __all__ = [
     "RELATIVE_CHANGE",
@@ -128,14 +128,14 @@ def limit_cycle_angle(configured, analysis_json) -> float:
     the reading, read from ``analysis_json`` (analysis/<reading>/summary.json)."""
     if configured != "auto":
         return float(configured)
-    from wingrock.outputs.files import read_json
+    from wingrock.files import read_json
 
     return float(read_json(analysis_json)["angles"]["limit_cycle_deg"])
 
 
 def first_onset(model: ParametricModel, P=None) -> float | None:
     """The first - to + crossing of Re(lambda_DR) in the validity range (deg), or None."""
-    from wingrock.paper.regime import first_up
+    from wingrock.model.regime import first_up
 
     return first_up(parametric.onsets(model, P).crossings)
 
@@ -148,7 +148,7 @@ def censored_onset(scan: parametric.Onsets, validity) -> float:
     onset lies at or below it), else alpha0_max (right-censored: no onset below alpha0_max; the Dutch roll is
     damped throughout, or not oscillatory at alpha0_min). Its variance decomposition is defined on every
     sample, so the Sobol' indices need no selection of the variants that have an onset."""
-    from wingrock.paper.regime import first_up
+    from wingrock.model.regime import first_up
 
     onset = first_up(scan.crossings)
     if onset is not None:
@@ -219,7 +219,7 @@ def _with(model: ParametricModel, name: str, value: float) -> np.ndarray:
 
 
 class _Variant:
-    """One variant's reduction to ``order`` (at most the model's), as :func:`wingrock.reduction.higher_order.fold`
+    """One variant's reduction to ``order`` (at most the model's), as :func:`wingrock.theory.higher_order.fold`
     reads it."""
 
     def __init__(self, model: ParametricModel, P, order: int = FOLD_ORDER):
@@ -231,9 +231,9 @@ class _Variant:
 
 def _hopf(model: ParametricModel, P, folds: bool = True) -> dict:
     """The first onset of a variant with p1 (order 3) and p5, l2 (order 5) there, and below a subcritical onset
-    the normal form's fold of cycles at :data:`FOLD_ORDER` (at most the model's; :func:`wingrock.reduction.higher_order.fold`
+    the normal form's fold of cycles at :data:`FOLD_ORDER` (at most the model's; :func:`wingrock.theory.higher_order.fold`
     between the onset and the validity range's start); nan where none."""
-    from wingrock.reduction.higher_order import fold
+    from wingrock.theory.higher_order import fold
 
     onset = first_onset(model, P)
     out = {"onset_deg": math.nan, "p1": math.nan, "p5": math.nan, "l2": math.nan, "fold_deg": math.nan}
@@ -390,7 +390,7 @@ def fold_check(curve: dict, model: ParametricModel, name: str, bautin_value: flo
     ``points`` of AUTO's points, evenly spread over the curve, the normal form's fold for that value of P at
     :data:`FOLD_ORDER` (``normal_form_deg``, the map's) and at the fifth order (``fifth_order_deg``), with the
     distance from the Bautin point; rows sorted by that distance (nearest first)."""
-    from wingrock.reduction.higher_order import fold
+    from wingrock.theory.higher_order import fold
 
     value, alpha0 = (np.asarray(curve[k], dtype=float) for k in ("value", "alpha0_deg"))
     order = min(FOLD_ORDER, model.order)
@@ -532,7 +532,7 @@ def design_columns(model: ParametricModel, d: dict) -> dict:
 
 
 def design_parameters(model: ParametricModel, design: dict) -> np.ndarray:
-    """Full parameter vectors of the rows of design.csv (read by :func:`wingrock.outputs.files.read_table`)."""
+    """Full parameter vectors of the rows of design.csv (read by :func:`wingrock.files.read_table`)."""
     P = np.repeat(model.nominal[None, :], len(design["row"]), axis=0)
     for name in design:
         if name in model.index:

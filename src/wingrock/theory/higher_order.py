@@ -28,10 +28,10 @@ import numpy as np
 from scipy.optimize import brentq
 
 from wingrock.inputs.aircraft import Aircraft
-from wingrock.model import eom, parametric
+from wingrock.model import eom, parametric, regime
 from wingrock.model.linear import dutch_roll
 from wingrock.model.states import LATERAL_Y_INDEX
-from wingrock.paper import error_budget, regime
+from wingrock.paper import error_budget
 from wingrock.paper.predict import Predictor
 from wingrock.reduction import normal_form
 

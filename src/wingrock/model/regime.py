@@ -10,13 +10,24 @@ scans of the Dutch-roll eigenvalue and of mu, and says it in a sentence for the 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 #: Points of the scan that brackets sign changes before brentq refines them (wingrock.model.linear.crossings, the
 #: parameter studies' onsets).
 N_SCAN = 81
 
-__all__ = ["REGIMES", "N_SCAN", "first_up", "runs", "longest_run", "classify"]
+__all__ = ["ROOTS", "frequency", "REGIMES", "N_SCAN", "first_up", "runs", "longest_run", "classify"]
+
+#: Coefficients whose sources give their square: omega1, Omega are its root (nan where it is negative).
+ROOTS = ("omega1", "Omega")
+
+
+def frequency(square: float) -> float:
+    """A frequency from its square (omega1, Omega): the root, nan where the square is negative (no oscillation)."""
+    return math.sqrt(square) if square >= 0 else math.nan
+
 
 #: Regimes written to summary.json under "regime".
 REGIMES = ("supercritical", "subcritical", "no_onset", "several_onsets", "no_dutch_roll", "undecided")
