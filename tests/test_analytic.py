@@ -97,3 +97,13 @@ def test_eq52_solves_eq51_without_overflow(vartheta, c2):
     np.testing.assert_allclose(A3[short], ref, rtol=1e-9, atol=1e-15)
     if vartheta > 0 > c2:  # supercritical slow mode: the stable equilibrium of Fig. 2
         assert A3[-1] == pytest.approx(math.sqrt(-4 * vartheta / c2), rel=1e-12)
+
+
+def test_the_cycle_amplitude_is_eq_49_where_it_is_real():
+    assert analytic.cycle_amplitude(0.02, -0.01) == 1.0  # sqrt(0.02 / 0.02)
+    assert analytic.cycle_amplitude(-0.08, 0.01) == 2.0  # the unstable cycle below a subcritical onset
+    assert analytic.cycle_amplitude(0.0, -1.0) == 0.0
+    assert math.isnan(analytic.cycle_amplitude(0.02, 0.01)) and math.isnan(analytic.cycle_amplitude(0.02, 0.0))
+    out = analytic.cycle_amplitude(np.array([0.18, -0.02, 0.5]), np.array([-0.01, -0.01, 0.0]))
+    np.testing.assert_array_equal(out[:1], [3.0])
+    assert np.isnan(out[1:]).all()

@@ -11,6 +11,7 @@ import numpy as np
 
 from wingrock.files import read_json, read_table, write_json, write_table
 from wingrock.model.regime import longest_run
+from wingrock.paper.analytic import cycle_amplitude
 from wingrock.paper.parameters import Parameters
 from wingrock.pipeline import log, run_step
 
@@ -47,8 +48,7 @@ def main(sm):
 
     def amplitude(alpha0):  # Eq. 49, stable or unstable cycle; nan where it is not real
         par = P.parameters_or_none(alpha0)
-        ratio = math.nan if par is None or par["p1"] == 0 else -par["mu"] / (2 * par["p1"])
-        return math.sqrt(ratio) if ratio > 0 else math.nan
+        return math.nan if par is None else cycle_amplitude(par["mu"], par["p1"])
 
     a = branch["alpha0_deg"]
     analytic = np.array([amplitude(x) for x in a])

@@ -19,7 +19,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Steady", "steady_state", "Response", "amplitude_A1", "amplitude_A3", "third_mode", "response"]
+__all__ = [
+    "Steady",
+    "cycle_amplitude",
+    "steady_state",
+    "Response",
+    "amplitude_A1",
+    "amplitude_A3",
+    "third_mode",
+    "response",
+]
 
 
 @dataclass
@@ -33,6 +42,17 @@ class Steady:
     lateral_freq: float | None
 
 
+def cycle_amplitude(mu, p1):
+    """Eq. 49: the cycle's amplitude sqrt(-mu/(2 p1)) where it is real (mu and p1 of opposite signs: the stable
+    cycle above a supercritical onset, the unstable one below a subcritical onset; 0 at mu = 0), nan elsewhere
+    and where p1 = 0. Floats or arrays, broadcast."""
+    mu, p1 = np.asarray(mu, dtype=float), np.asarray(p1, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(p1 != 0, -mu / (2 * p1), np.nan)
+    out = np.where(ratio >= 0, np.sqrt(np.where(ratio >= 0, ratio, 0.0)), np.nan)
+    return float(out) if out.ndim == 0 else out
+
+
 def steady_state(par: dict) -> Steady:
     """Eq. 49: A1 = sqrt(-mu/(2 p1)), A2 = 0; amplitudes, pitch offset and lateral frequency.
 
@@ -41,7 +61,7 @@ def steady_state(par: dict) -> Steady:
     """
     if not (par["mu"] > 0 and par["p1"] < 0):
         return Steady(False, None, None, None, None)
-    A1 = math.sqrt(-par["mu"] / (2 * par["p1"]))
+    A1 = cycle_amplitude(par["mu"], par["p1"])
     return Steady(
         True,
         A1,

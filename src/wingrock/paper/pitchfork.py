@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wingrock.paper.analytic import cycle_amplitude
+
 __all__ = ["Branch", "branches"]
 
 
@@ -33,5 +35,5 @@ def branches(b: float, parameter) -> list[Branch]:
     s = np.asarray(parameter, dtype=float)
     trivial = Branch("trivial", s, np.zeros_like(s), s < 0)
     on = -s / (2 * b) >= 0
-    cycle = Branch("limit cycle", s[on], np.sqrt(-s[on] / (2 * b)), s[on] > 0)
+    cycle = Branch("limit cycle", s[on], cycle_amplitude(s[on], b), s[on] > 0)
     return [trivial, cycle]
