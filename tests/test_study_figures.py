@@ -356,7 +356,6 @@ def test_map_draws_without_auto_curve_or_cycles(inputs, tmp_path):
     assert len(out["auto_value"]) == 0 and len(out["bautin_value"]) == 0
 
 
-@pytest.mark.filterwarnings("ignore:loadtxt. input contained no data")  # the tables without rows
 def test_uncertainty_with_nulls_draws_notes(inputs, tmp_path):
     samples = read_table(inputs["paper"] / "samples.csv")
     summary = json.loads((inputs["paper"] / "uncertainty.json").read_text())

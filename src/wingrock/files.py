@@ -7,6 +7,7 @@ import json
 import math
 import os
 import tempfile
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -46,14 +47,16 @@ def read_table(path):
     with open(path, encoding="utf-8") as fh:
         names = fh.readline().strip().split(",")
     try:
-        data = np.loadtxt(
-            path,
-            delimiter=",",
-            skiprows=1,
-            ndmin=2,
-            encoding="utf-8",
-            converters=lambda cell: float(cell) if cell else math.nan,
-        )
+        with warnings.catch_warnings():  # a table without rows (a header only) is a result, not a fault
+            warnings.filterwarnings("ignore", "loadtxt: input contained no data", UserWarning)
+            data = np.loadtxt(
+                path,
+                delimiter=",",
+                skiprows=1,
+                ndmin=2,
+                encoding="utf-8",
+                converters=lambda cell: float(cell) if cell else math.nan,
+            )
     except ValueError:  # text cells: column by column
         with open(path, encoding="utf-8") as fh:
             rows = [line.rstrip("\n").split(",") for line in fh.readlines()[1:]]
