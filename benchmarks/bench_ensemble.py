@@ -6,11 +6,14 @@
 CPU time (``time.process_time``) in one process, on the union's parametric model of the data file's declared
 candidates (:mod:`wingrock.studies.ensemble`):
 
+* ``numba kernels``: compiling the polynomial route's kernels (:func:`wingrock.numerics.quartic.compile_all`),
+  or loading them from the machine's compile cache where an earlier run compiled them (``kernels_compiled``
+  says which), with numba's import, once per process, before the linear filter is timed;
 * ``linear filter``: :func:`wingrock.studies.ensemble.scan_classes` on ``--classes`` linear classes (onset on the
   81-point scan, refined, and Re lambda_DR at the stable and wing-rock angles), per class and per member (a
   class stands for all its members), by the characteristic polynomial and, back to back on the same classes, by
-  the Dutch-roll eigenvalues (``route="eigenvalues"``), with the ratio of their CPU times and the largest
-  difference of their onsets;
+  the Dutch-roll eigenvalues (``route="eigenvalues"``), with the ratio of their CPU times (and with the kernels'
+  compile or load counted in the polynomial route's) and the largest difference of their onsets;
 * ``full evaluation``: :func:`wingrock.studies.ensemble.evaluate_members` (exact onset, p1, regime, the fifth-order
   cycles at the wing-rock and limit-cycle angles) of ``--members`` members;
 * the estimate of the whole ensemble on one core: every class through the filter, plus the full evaluation of
@@ -51,6 +54,11 @@ def main(argv=None):
     rng = np.random.default_rng(0)
     classes = np.sort(rng.choice(ens.n_classes, size=min(args.classes, ens.n_classes), replace=False))
     t = time.process_time()
+    from wingrock.numerics import quartic  # numba's import counted with the kernels
+
+    compiled = quartic.compile_all()
+    kernels = time.process_time() - t
+    t = time.process_time()
     scan = ensemble.scan_classes(ens, classes, crit)
     linear = time.process_time() - t
     t = time.process_time()
@@ -74,6 +82,9 @@ def main(argv=None):
         "linear_s": linear,
         "linear_eigenvalues_s": eigen,
         "linear_ratio": eigen / linear,
+        "kernels_s": kernels,
+        "kernels_compiled": compiled,
+        "linear_ratio_with_kernels": eigen / (linear + kernels),
         "linear_onsets_largest_difference_deg": onsets_differ,
         "full_members_per_s": len(members) / full,
         "fraction_passing_linear_filter": passed,
@@ -87,6 +98,10 @@ def main(argv=None):
     print(
         f"| linear filter, eigenvalue route (same {len(classes)} classes) | {eigen:.2f} s against {linear:.2f} s: "
         f"{eigen / linear:.1f}x; onsets differ by at most {onsets_differ:.1e} deg |"
+    )
+    print(
+        f"| numba kernels, {'compiled (cold cache)' if compiled else 'loaded from the cache'} | {kernels:.2f} s: "
+        f"{eigen / (linear + kernels):.1f}x with the linear filter |"
     )
     print(f"| full evaluation | {out['full_members_per_s']:.1f} members/s |")
     print(f"| whole ensemble ({ens.size} members), one core | about {estimate:.0f} s |")

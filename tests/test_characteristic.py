@@ -2,6 +2,7 @@
 and numpy, Orlando's formula, and the polynomial route's signs and onsets against the Dutch-roll eigenvalues on
 every test aircraft and on random classes of the ensemble of readings."""
 
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -10,6 +11,7 @@ import pytest
 from wingrock.inputs import aircraft
 from wingrock.model import characteristic, parametric
 from wingrock.model.states import LATERAL_Y_INDEX
+from wingrock.numerics import quartic
 from wingrock.paper import regime
 from wingrock.paper.regime import N_SCAN
 from wingrock.studies import ensemble
@@ -189,7 +191,7 @@ def test_each_branch_of_the_onsets_refinement_alone_gives_the_eigenvalue_routes_
 
     monkeypatch.setattr(characteristic, "illinois", spy)
     n_onsets = int(np.isfinite(old["onset_deg"]).sum())
-    decides = characteristic.dutch_roll_sign
+    decides = quartic.dutch_roll_sign
 
     def every_other_point(a):
         sign = decides(a)
@@ -197,7 +199,7 @@ def test_each_branch_of_the_onsets_refinement_alone_gives_the_eigenvalue_routes_
         return sign
 
     with monkeypatch.context() as mp:
-        mp.setattr(characteristic, "dutch_roll_sign", every_other_point)
+        mp.setattr(quartic, "dutch_roll_sign", every_other_point)
         _same_scan(ensemble.scan_classes(ens, classes, crit), old)
     assert sum(asked) == n_onsets
     asked.clear()
@@ -234,9 +236,9 @@ def test_the_signs_are_the_eigenvalues_on_random_jacobians_where_the_polynomial_
     slow = np.where(np.isfinite(real), np.where(real >= 0, 1.0, -1.0), np.nan)
     assert (np.isnan(slow) != np.isnan(eig)).sum() > 5
     np.testing.assert_array_equal(ensemble._dutch_roll_signs(model, a, A, J[..., 4, 2], P)[0], slow)
-    decides = characteristic.dutch_roll_sign
+    decides = quartic.dutch_roll_sign
     half = rng.random(size=(2, 300)) < 0.5
-    monkeypatch.setattr(characteristic, "dutch_roll_sign", lambda c: np.where(half, 0.0, decides(c)))
+    monkeypatch.setattr(quartic, "dutch_roll_sign", lambda c: np.where(half, 0.0, decides(c)))
     sign, _, decided = ensemble._dutch_roll_signs(model, a, A, J[..., 4, 2])
     np.testing.assert_array_equal(decided, ~half | ~((w2 > 0) & (W2 > 0)))  # no Dutch roll: nothing to decide
     np.testing.assert_array_equal(sign, eig)
@@ -254,3 +256,88 @@ def test_the_slope_of_delta_3_is_its_central_difference():
     central = (ensemble._delta_3(model, P, x + h)[0] - ensemble._delta_3(model, P, x - h)[0]) / (2 * h)
     np.testing.assert_allclose(slope, central, rtol=1e-6)
     assert np.all(np.abs(slope) > 1e-3 * np.abs(d3).max() / 14)  # a slope that matters
+
+
+def test_the_compiled_signs_are_the_numpy_routes():
+    """quartic.dutch_roll_sign against characteristic.dutch_roll_sign (the same formulas in numpy) on random
+    blocks of every kind (one or two complex pairs, none, of sizes from 0.05 to 3) and on blocks with a pair
+    exactly on the imaginary axis, where neither may decide: the same sign, the same nan and the same 0 at every
+    point, in the shape of the coefficients' leading axes."""
+    rng = np.random.default_rng(7)
+    A = rng.normal(size=(2, 20_000, 4, 4)) * rng.uniform(0.05, 3, size=(2, 20_000, 1, 1))
+    w, s = rng.uniform(0.5, 5, size=(2, 200)), rng.uniform(0.1, 3, size=(2, 200))
+    A[:, :200] = 0.0
+    A[:, :200, 0, 1], A[:, :200, 1, 0] = w, -w  # +-i w
+    A[:, :200, 2, 2], A[:, :200, 3, 3], A[:, :200, 2, 3] = -s, -2 * s, s
+    Q = np.linalg.qr(rng.normal(size=(2, 200, 4, 4)))[0]
+    A[:, :200] = Q @ A[:, :200] @ np.swapaxes(Q, -1, -2)  # the same eigenvalues, every entry rounded
+    a = characteristic.coefficients(A)
+    got, want = quartic.dutch_roll_sign(a), characteristic.dutch_roll_sign(a)
+    assert got.shape == (2, 20_000)
+    np.testing.assert_array_equal(got, want)
+    assert np.all(got[:, :200] == 0)
+    outcomes = {v: int(np.sum(got == v)) for v in (-1.0, 1.0)} | {"nan": int(np.isnan(got).sum())}
+    assert min(outcomes.values()) > 1000, outcomes
+
+
+def _term_sums(A):
+    """The sum of the absolute values of the terms of each a_k of (H1) of blocks A (..., 4, 4), the scale of its
+    rounding: the principal permanents of order k of |A|, summed."""
+    B = np.abs(A)
+    out = np.zeros(A.shape[:-2] + (4,))
+    for k in range(1, 5):
+        for rows in itertools.combinations(range(4), k):
+            for columns in itertools.permutations(rows):
+                out[..., k - 1] += np.prod([B[..., i, j] for i, j in zip(rows, columns)], axis=0)
+    return out
+
+
+def test_the_compiled_coefficients_are_those_of_the_blocks_they_sum():
+    """quartic.class_coefficients on random tables: each point's entries are the base plus the class's table
+    rows at the varying positions, its coefficients characteristic.coefficients of that block (the same
+    formulas: equal to the rounding of the sum of the absolute values of the terms) and its flag Eq. 8's
+    omega1^2 > 0 and Omega^2 > 0 (parametric.eq8_frequencies_squared)."""
+    rng = np.random.default_rng(8)
+    n_angles, n_classes = 7, 500
+    varying = np.array([1, 4, 8, 9, 10, 11, 12, 14, 15, 16])  # a column, whole rows and dq'/dtheta
+    base = rng.normal(size=(n_angles, quartic.N_ENTRIES))
+    tables = rng.normal(size=(9, n_angles, len(varying)))
+    rows = np.stack([rng.integers(0, 4, n_classes), rng.integers(4, 6, n_classes), rng.integers(6, 9, n_classes)], -1)
+    alpha = np.radians(np.linspace(15, 40, n_angles))
+    model = parametric.ParametricModel.derive(aircraft.parse(PAPER), order=1)
+    gV = model.nominal[model.index["g"]] / model.nominal[model.index["V"]]
+    weights = np.stack([gV * np.cos(alpha), np.sin(alpha), np.cos(alpha)], axis=-1)
+    coef, flags = np.empty((n_classes, n_angles, 4)), np.empty((n_classes, n_angles), dtype=bool)
+    quartic.class_coefficients(base, tables.reshape(9, -1), rows, varying, weights, coef, flags)
+    entries = np.repeat(base[None], n_classes, axis=0)
+    entries[..., varying] += tables[rows].sum(axis=1)
+    A = entries[..., :16].reshape(n_classes, n_angles, 4, 4)
+    np.testing.assert_array_less(np.abs(coef - characteristic.coefficients(A)), 1e-14 * _term_sums(A))
+    w2, W2 = parametric.eq8_frequencies_squared(alpha, model.nominal, model.index, A[..., 0], entries[..., 16])
+    np.testing.assert_array_equal(flags, (w2 > 0) & (W2 > 0))
+    assert 0.1 < flags.mean() < 0.9
+
+
+def test_the_coefficients_of_classes_are_those_of_their_jacobians(paper_ensemble):
+    """_Linear.coefficients (the entries summed from the per-id tables) against characteristic.coefficients of
+    the blocks of _Linear.lateral (the same sums: to the rounding of the sum of the absolute values of the terms
+    of each coefficient) and of the eigenvalue route's blocks (_Linear.jacobian: the linear terms summed at
+    once, in another order, so entries apart by their own rounding; ten times that); the flags of Eq. 8 are the
+    eigenvalue route's wherever omega1^2 and Omega^2 clear zero by more than rounding."""
+    ens, crit, classes, _ = paper_ensemble
+    m = ens.model
+    angles = np.radians(np.linspace(*m.validity, N_SCAN))
+    lin = ensemble._Linear(ens, angles)
+    picks = lin.rows(classes)
+    coef, dutch_roll = lin.coefficients(picks)
+    A, _ = lin.lateral(picks[:, None], np.arange(N_SCAN))
+    np.testing.assert_array_less(np.abs(coef - characteristic.coefficients(A)), 1e-14 * _term_sums(A))
+    J = lin.jacobian(ens.parameters(ens.class_choices(classes))[:, lin.terms])
+    A_eig = J[..., LATERAL_Y_INDEX, :][..., LATERAL_Y_INDEX]
+    # entries of up to 1e3 summed from dozens of terms: apart by a few rounding errors of the largest
+    np.testing.assert_allclose(A, A_eig, rtol=0, atol=1e-15 * np.abs(A_eig).max())
+    np.testing.assert_array_less(np.abs(coef - characteristic.coefficients(A_eig)), 1e-13 * _term_sums(A_eig))
+    w2, W2 = m.frequencies_squared(angles, m.nominal, J)
+    clear = (np.abs(w2) > 1e-12) & (np.abs(W2) > 1e-12)
+    np.testing.assert_array_equal(dutch_roll[clear], ((w2 > 0) & (W2 > 0))[clear])
+    assert clear.mean() > 0.99

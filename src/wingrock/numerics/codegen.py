@@ -57,6 +57,7 @@ __all__ = [
     "digest",
     "DamagedCodeError",
     "heal_numba_cache",
+    "cache_per_machine",
 ]
 
 log = logging.getLogger(__name__)
@@ -378,6 +379,46 @@ def heal_numba_cache() -> None:
             return None
 
     FunctionCache.load_overload = load_overload
+
+
+#: Resolved paths of the module files whose numba functions :func:`cache_per_machine` keeps in the compile cache.
+_MACHINE_CACHED: set[str] = set()
+
+
+def cache_per_machine(module_file) -> None:
+    """Make numba keep the machine code of the ``cache=True`` functions of ``module_file`` in the compile cache of
+    :func:`default_cache_dir`, in a folder named by the file's stem and a hash of its bytes (``dop853_<hash>``),
+    which every clone of the same version shares, instead of numba's default ``__pycache__`` beside the file,
+    which every clone would compile anew (numba's own locators where that folder is not writable); a damaged
+    entry there is compiled again (:func:`heal_numba_cache`). Called by such a module at its import, before its
+    functions compile."""
+    _MACHINE_CACHED.add(str(Path(module_file).resolve()))
+    _install_machine_locator()
+    heal_numba_cache()
+
+
+@functools.cache
+def _install_machine_locator() -> None:
+    """Put the locator of :func:`cache_per_machine` first among numba's cache locators (once; imports numba)."""
+    from numba.core.caching import CacheImpl, _CacheLocator, _SourceFileBackedLocatorMixin
+
+    class _MachineCacheLocator(_SourceFileBackedLocatorMixin, _CacheLocator):
+        def __init__(self, py_func, py_file):
+            self._py_file = py_file
+            self._lineno = py_func.__code__.co_firstlineno
+            digest = hashlib.sha256(Path(py_file).read_bytes()).hexdigest()[:20]
+            self._cache_path = str(default_cache_dir() / f"{Path(py_file).stem}_{digest}")
+
+        def get_cache_path(self):
+            return self._cache_path
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            if str(Path(py_file).resolve()) not in _MACHINE_CACHED:
+                return None  # any other module: numba's own locators
+            return super().from_function(py_func, py_file)  # None if the folder is not writable: numba's own
+
+    CacheImpl._locator_classes.insert(0, _MachineCacheLocator)
 
 
 def compile_rhs(states, exprs, params=(), cache_dir=None) -> RHS:

@@ -8,29 +8,25 @@ Python's min/max keep the first argument unless the second compares smaller/larg
 and _first_max do the same so that a NaN propagates (or not) as in scipy.
 
 :func:`integrate` is compiled once for every right-hand side (a first-class function argument of
-signature :data:`wingrock.numerics.codegen.SIGNATURE`) and cached on disk by numba once per machine: in the compile
-cache of :func:`wingrock.numerics.codegen.default_cache_dir`, in a folder named by a hash of this file, which every
-clone of the same version shares; a damaged entry there is compiled again
-(:func:`wingrock.numerics.codegen.heal_numba_cache`).  The port follows the scipy release :data:`SCIPY_VERSION`;
-another installed scipy gives a :class:`ScipyVersionWarning` on import.
+signature :data:`wingrock.numerics.codegen.SIGNATURE`) and cached on disk by numba once per machine
+(:func:`wingrock.numerics.codegen.cache_per_machine`: a folder of the compile cache named by a hash of this file,
+which every clone of the same version shares; a damaged entry there is compiled again).  The port follows the
+scipy release :data:`SCIPY_VERSION`; another installed scipy gives a :class:`ScipyVersionWarning` on import.
 """
 
 from __future__ import annotations
 
-import hashlib
 import warnings
-from pathlib import Path
 
 import numba
 import numpy as np
 import scipy
-from numba.core.caching import CacheImpl, _CacheLocator, _SourceFileBackedLocatorMixin
 from scipy.integrate._ivp import dop853_coefficients as _dop853
 from scipy.integrate._ivp.rk import MAX_FACTOR as _MAX_FACTOR
 from scipy.integrate._ivp.rk import MIN_FACTOR as _MIN_FACTOR
 from scipy.integrate._ivp.rk import SAFETY as _SAFETY
 
-from wingrock.numerics.codegen import SIGNATURE, default_cache_dir, heal_numba_cache
+from wingrock.numerics.codegen import SIGNATURE, cache_per_machine
 
 __all__ = [
     "SCIPY_VERSION",
@@ -77,28 +73,7 @@ _D = np.ascontiguousarray(_dop853.D)
 _ERROR_EXPONENT = -1.0 / (7 + 1)  # error estimator order 7
 
 
-class _MachineCacheLocator(_SourceFileBackedLocatorMixin, _CacheLocator):
-    """Where numba caches the functions of this file: ``dop853_<hash of the file>`` in the compile cache,
-    instead of numba's default ``__pycache__`` beside the file, which every clone would compile anew."""
-
-    def __init__(self, py_func, py_file):
-        self._py_file = py_file
-        self._lineno = py_func.__code__.co_firstlineno
-        digest = hashlib.sha256(Path(py_file).read_bytes()).hexdigest()[:20]
-        self._cache_path = str(default_cache_dir() / f"dop853_{digest}")
-
-    def get_cache_path(self):
-        return self._cache_path
-
-    @classmethod
-    def from_function(cls, py_func, py_file):
-        if Path(py_file).resolve() != Path(__file__).resolve():
-            return None  # any other module: numba's own locators
-        return super().from_function(py_func, py_file)  # None if the folder is not writable: numba's own
-
-
-CacheImpl._locator_classes.insert(0, _MachineCacheLocator)
-heal_numba_cache()  # a damaged cache entry of the functions below is compiled again, not fatal
+cache_per_machine(__file__)  # compiled once per machine; a damaged cache entry is compiled again
 
 # status codes of integrate
 RUNNING, FINISHED, LEFT_VALIDITY, TOO_SMALL_STEP, MAX_STEPS, NONFINITE = range(6)

@@ -207,7 +207,11 @@ class Ensemble:
 
 
 class _Linear:
-    """J(alpha0) = J_0 + sum_k C_k D_k on a set of angles, for the linear terms of an ensemble."""
+    """J(alpha0) = J_0 + sum_k C_k D_k on a set of angles, for the linear terms of an ensemble, and the entries of
+    the characteristic-polynomial route (the lateral block and dq'/dtheta, the layout of
+    :mod:`wingrock.numerics.quartic`) per linear class as a base plus one table row per id: a class picks one
+    candidate per id, and the linear terms of the candidates of different ids add, so the entries a class adds
+    to the base are the sum of what its choice of each id adds (an id of one linear class is in the base)."""
 
     def __init__(self, ens: Ensemble, alpha0_rad):
         m = ens.model
@@ -220,32 +224,64 @@ class _Linear:
         J = m.jacobian(a[..., None], E)  # (..., K + 1, 6, 6)
         self.J0 = J[..., 0, :, :]  # the linear terms of the candidates at zero
         self.D = J[..., 1:, :, :] - J[..., :1, :, :]  # one per linear term, at coefficient 1
-        # the entries of the characteristic-polynomial route: the lateral block and dq'/dtheta, as one matrix
-        # product over the terms
-        # product over the terms of the entries that depend on them (the moments' rows)
         lateral = [6 * i + j for i in LATERAL_Y_INDEX for j in LATERAL_Y_INDEX]
-        entries = np.array([*lateral, 6 * 4 + 2])
-        D = self.D.reshape(self.D.shape[:-2] + (36,))[..., entries]  # (angles, K, 17)
-        self._J0_entries = np.moveaxis(self.J0.reshape(self.J0.shape[:-2] + (36,))[..., entries], -1, 0)
-        self._varying = np.flatnonzero(np.any(D != 0, axis=(0, 1)))
-        self._constant = np.setdiff1d(np.arange(len(entries)), self._varying)
-        D = np.moveaxis(D[..., self._varying], -1, 0)  # (varying, angles, K)
-        self._D_entries = np.ascontiguousarray(D).reshape(-1, len(self.terms))
+        entries = np.array([*lateral, 6 * 4 + 2])  # quartic.PITCH: dq'/dtheta
+        D = self.D.reshape(self.D.shape[:-2] + (36,))[..., entries]  # (angles, K, entries)
+        self.varying = np.flatnonzero(np.any(D != 0, axis=(0, 1)))  # the entries that depend on the choices
+        D = D[..., self.varying]
+        self.base = np.ascontiguousarray(self.J0.reshape(self.J0.shape[:-2] + (36,))[..., entries])
+        # per id, what each of its linear classes adds (class, angles, varying), from its representative
+        tables = []
+        for j in range(len(ens.ids)):
+            C = ens._add[j][ens._class_rep[j]][:, self.terms]
+            added = np.einsum("ck,akv->cav", C, D)
+            if len(added) == 1:
+                self.base[..., self.varying] += added[0]
+            else:
+                tables.append((j, added))
+        self._ids = np.array([j for j, _ in tables], dtype=np.int64)
+        self._offsets = np.cumsum([0] + [len(t) for _, t in tables])[:-1].astype(np.int64)
+        width = len(a) * len(self.varying)
+        self.tables = np.concatenate([t.reshape(len(t), width) for _, t in tables] or [np.zeros((0, width))])
+        gV = m.nominal[m.index["g"]] / m.nominal[m.index["V"]]
+        self._beta_weights = np.stack([gV * np.cos(a), np.sin(a), np.cos(a)], axis=-1)
+        self._class_counts = ens.class_counts
 
     def jacobian(self, C):
         """(members, ..., 6, 6) for the linear coefficients C (members, K) (angles as given to the constructor)."""
         return self.J0[None] + np.einsum("mk,...kij->m...ij", C, self.D)
 
-    def lateral(self, C) -> tuple[np.ndarray, np.ndarray]:
-        """(the lateral blocks (members, angles, 4, 4), dq'/dtheta (members, angles)) for the linear coefficients
-        C, one matrix product; each entry is contiguous in memory (the blocks are views of an entry-major array)."""
-        out = np.empty(self._J0_entries.shape + (len(C),))  # (17, angles, members)
-        out[self._constant] = self._J0_entries[self._constant, ..., None]
-        varying = (self._D_entries @ C.T).reshape((len(self._varying),) + out.shape[1:])
-        varying += self._J0_entries[self._varying, ..., None]
-        out[self._varying] = varying
-        A = np.moveaxis(out[:16].reshape((4, 4) + out.shape[1:]), (0, 1), (-2, -1))
-        return np.swapaxes(A, 0, 1), out[16].T
+    def rows(self, classes) -> np.ndarray:
+        """The table rows (classes, ids of more than one linear class) of linear classes."""
+        choice = np.unravel_index(np.asarray(classes, dtype=np.int64), self._class_counts)
+        out = np.empty((len(classes), len(self._ids)), dtype=np.int64)
+        for t, j in enumerate(self._ids):
+            out[:, t] = self._offsets[t] + choice[j]
+        return out
+
+    def coefficients(self, rows) -> tuple[np.ndarray, np.ndarray]:
+        """(a1..a4 of (H1) (classes, angles, 4), whether Eq. 8 has a Dutch roll (classes, angles)) of the classes of
+        table ``rows`` (:meth:`rows`), by :func:`wingrock.numerics.quartic.class_coefficients`."""
+        from wingrock.numerics import quartic  # numba: only where the polynomial route runs
+
+        coef = np.empty((len(rows), len(self.base), 4))
+        dutch_roll = np.empty((len(rows), len(self.base)), dtype=bool)
+        quartic.class_coefficients(self.base, self.tables, rows, self.varying, self._beta_weights, coef, dutch_roll)
+        return coef, dutch_roll
+
+    def lateral(self, rows, angles) -> tuple[np.ndarray, np.ndarray]:
+        """(the lateral blocks (..., 4, 4), dq'/dtheta (...)) of the classes of table rows ``rows`` (..., ids)
+        (:meth:`rows`) at the angles of indices ``angles`` (...), broadcast against each other; summed as
+        :meth:`coefficients` sums them, so that the blocks are the ones whose coefficients it gives."""
+        rows, angles = np.asarray(rows), np.asarray(angles)
+        shape = np.broadcast_shapes(rows.shape[:-1], angles.shape)
+        out = np.array(np.broadcast_to(self.base[angles], shape + self.base.shape[-1:]))
+        tables = self.tables.reshape(len(self.tables), len(self.base), len(self.varying))
+        added = np.zeros(shape + (len(self.varying),))
+        for t in range(rows.shape[-1]):
+            added += tables[rows[..., t], angles]
+        out[..., self.varying] += added
+        return out[..., :16].reshape(shape + (4, 4)), out[..., 16]
 
 
 def scan_classes(ens: Ensemble, classes, crit: dict, batch: int | None = None, *, route: str = "polynomial") -> dict:
@@ -253,14 +289,16 @@ def scan_classes(ens: Ensemble, classes, crit: dict, batch: int | None = None, *
     the validity range (the onset, nan where none), the number of crossings, Re lambda_DR at the stable and
     wing-rock angles, and whether the class passes the linear criteria.
 
-    ``route="polynomial"``: the signs of Re lambda_DR on the scan from the characteristic polynomial
-    (:func:`wingrock.model.characteristic.dutch_roll_sign`, the eigenvalues where it cannot decide), the onset
-    as the root of the Hurwitz determinant Delta_3 (:func:`_refine_hurwitz`, once for the onsets of every batch)
-    and Re lambda_DR at the stable and wing-rock angles from the eigenvalues of the lateral blocks of
-    :meth:`_Linear.lateral`; ``route="eigenvalues"``: the Dutch-roll eigenvalues of the full Jacobians at every
-    scan point and the onset as the root of Re lambda_DR (refined to 1e-8 deg), the check. Both give the same
-    crossings; Re lambda_DR at the two angles agrees to rounding (the lateral blocks are the same sums of the
-    terms in another order). ``batch``: classes per vectorised step, :data:`_BATCH` of the route by default."""
+    ``route="polynomial"``: the signs of Re lambda_DR on the scan from the characteristic polynomial, its
+    coefficients summed point by point from the tables of :class:`_Linear` (:meth:`_Linear.coefficients`) and
+    the sign from them (:func:`wingrock.numerics.quartic.dutch_roll_sign`, the eigenvalues where it cannot
+    decide), the onset as the root of the Hurwitz determinant Delta_3 (:func:`_refine_hurwitz`, once for the
+    onsets of every batch) and Re lambda_DR at the stable and wing-rock angles from the eigenvalues of the
+    lateral blocks of :meth:`_Linear.lateral`; ``route="eigenvalues"``: the Dutch-roll eigenvalues of the full
+    Jacobians at every scan point and the onset as the root of Re lambda_DR (refined to 1e-8 deg), the check.
+    Both give the same crossings; Re lambda_DR at the two angles agrees to rounding (the lateral blocks are the
+    same sums of the terms in another order). ``batch``: classes per vectorised step, :data:`_BATCH` of the
+    route by default."""
     if route not in _BATCH:
         raise ValueError(f"route must be 'polynomial' or 'eigenvalues', not {route!r}")
     batch = _BATCH[route] if batch is None else batch
@@ -277,15 +315,15 @@ def scan_classes(ens: Ensemble, classes, crit: dict, batch: int | None = None, *
     pending = []  # the polynomial route's brackets of the onsets, refined together after the last batch
     for s in range(0, len(classes), batch):
         sl = slice(s, s + batch)
-        P = ens.parameters(ens.class_choices(classes[sl]))
-        C = P[:, lin.terms]
         if route == "eigenvalues":
-            real = m.dutch_roll_real(angles[None, :], m.nominal, at.jacobian(C))
+            P = ens.parameters(ens.class_choices(classes[sl]))
+            real = m.dutch_roll_real(angles[None, :], m.nominal, at.jacobian(P[:, lin.terms]))
             r = real[:, :N_SCAN]
         else:
-            real = m.dutch_roll_real(angles[N_SCAN:], m.nominal, _as_full(*at.lateral(C)))
-            A, pitch = lin.lateral(C)
-            r, coef, decided = _dutch_roll_signs(m, angles[:N_SCAN], A, pitch)
+            picks = lin.rows(classes[sl])  # the same rows of either angles' tables
+            real = m.dutch_roll_real(angles[N_SCAN:], m.nominal, _as_full(*at.lateral(picks[:, None], [0, 1])))
+            coef, dutch_roll = lin.coefficients(picks)
+            r, decided = _decide(m, m.nominal, coef, dutch_roll, lambda i, a, picks=picks: lin.lateral(picks[i], a)[0])
         out["re_stable"][sl], out["re_wing_rock"][sl] = real[:, -2], real[:, -1]
         fa, fb = r[:, :-1], r[:, 1:]
         ok = np.isfinite(fa) & np.isfinite(fb)
@@ -301,10 +339,9 @@ def scan_classes(ens: Ensemble, classes, crit: dict, batch: int | None = None, *
         if route == "eigenvalues":
             out["onset_deg"][s + rows] = _refine(m, P[rows], lo, hi)
         else:
+            P = ens.parameters(ens.class_choices(classes[s + rows]))
             ends = (rows, first[rows]), (rows, first[rows] + 1)
-            pending.append(
-                (s + rows, P[rows], lo, hi, coef[ends[0]], coef[ends[1]], decided[ends[0]] & decided[ends[1]])
-            )
+            pending.append((s + rows, P, lo, hi, coef[ends[0]], coef[ends[1]], decided[ends[0]] & decided[ends[1]]))
     if pending:
         where, *brackets = (np.concatenate(x) for x in zip(*pending))
         out["onset_deg"][where] = _refine_hurwitz(m, *brackets)
@@ -320,17 +357,29 @@ def _dutch_roll_signs(model, alpha0_rad, A, pitch, P=None) -> tuple[np.ndarray, 
     """(the sign of Re lambda_DR, +1 for Re >= 0, -1 below, nan without a Dutch roll (as
     :meth:`~wingrock.model.parametric.ParametricModel.dutch_roll_real`), the coefficients of (H1), whether the
     polynomial decided) at the angles ``alpha0_rad`` (scan points,) for lateral blocks ``A`` (rows, scan points,
-    4, 4): :func:`wingrock.model.characteristic.dutch_roll_sign`, and the Dutch-roll eigenvalues where it does
-    not decide. ``P``: the scalars (g, V) of Eq. 8, the model's nominal ones by default."""
+    4, 4) and dq'/dtheta ``pitch`` (rows, scan points), as :func:`_decide`. ``P``: the scalars (g, V) of Eq. 8,
+    the model's nominal ones by default."""
     P = model.nominal if P is None else P
     w2, W2 = parametric.eq8_frequencies_squared(alpha0_rad, P, model.index, A[..., 0], pitch)
     coef = characteristic.coefficients(A)
-    sign = np.where((w2 > 0) & (W2 > 0), characteristic.dutch_roll_sign(coef), np.nan)
+    sign, decided = _decide(model, P, coef, (w2 > 0) & (W2 > 0), lambda *where: A[where])
+    return sign, coef, decided
+
+
+def _decide(model, P, coef, dutch_roll, blocks) -> tuple[np.ndarray, np.ndarray]:
+    """(the sign of Re lambda_DR as :func:`_dutch_roll_signs`, whether the polynomial decided) from the coefficients
+    ``coef`` (..., 4) of (H1) where Eq. 8 has a Dutch roll (``dutch_roll``, nan elsewhere):
+    :func:`wingrock.numerics.quartic.dutch_roll_sign`, and the Dutch-roll eigenvalues of the lateral blocks
+    ``blocks(*where)`` (the points of the indices ``where``, (points, 4, 4)) where it does not decide."""
+    from wingrock.numerics import quartic  # numba: only where the polynomial route runs
+
+    sign = np.where(dutch_roll, quartic.dutch_roll_sign(coef), np.nan)
     decided = sign != 0
     if not decided.all():
-        lam = model.dutch_roll(None, P, J=_as_full(A[~decided])).real
-        sign[~decided] = np.where(np.isfinite(lam), np.where(lam >= 0, 1.0, -1.0), np.nan)
-    return sign, coef, decided
+        where = np.nonzero(~decided)
+        lam = model.dutch_roll(None, P, J=_as_full(blocks(*where))).real
+        sign[where] = np.where(np.isfinite(lam), np.where(lam >= 0, 1.0, -1.0), np.nan)
+    return sign, decided
 
 
 def _as_full(A, pitch=None) -> np.ndarray:

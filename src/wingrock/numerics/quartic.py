@@ -1,0 +1,216 @@
+"""The characteristic-polynomial route of :mod:`wingrock.model.characteristic` in numba, one point at a time.
+
+:func:`class_coefficients` gives the coefficients a1..a4 (H1) of the lateral blocks of many linear classes of an
+ensemble on a scan of angles, each block summed from per-choice tables of its entries and never stored, and
+whether Eq. 8 has a Dutch roll there; :func:`dutch_roll_sign` gives the sign of Re lambda_DR from coefficients.
+The formulas, and the order of their operations, are those of the numpy functions of
+:mod:`wingrock.model.characteristic` (:func:`~wingrock.model.characteristic.coefficients`,
+:func:`~wingrock.model.characteristic.dutch_roll_sign`), which stay the reference the tests hold these to: a
+point's work is a few hundred operations, which numpy spreads over dozens of temporary arrays of the batch's
+size, here done in registers in one pass. Division follows numpy's rules (inf and nan, no exception), as the
+numpy route does under ``np.errstate``.
+
+The functions are compiled once per machine (:func:`wingrock.numerics.codegen.cache_per_machine`); the first
+import of the module on a machine compiles them.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from wingrock.model.characteristic import CERTAIN_RTOL
+from wingrock.numerics.codegen import cache_per_machine
+
+__all__ = ["N_ENTRIES", "PITCH", "BETA_COLUMN", "class_coefficients", "dutch_roll_sign", "compile_all"]
+
+#: The entries of a point: the lateral block row-major (states beta, phi, p, r), then dq'/dtheta (Omega^2 = -it).
+N_ENTRIES = 17
+#: Position of dq'/dtheta among the entries.
+PITCH = 16
+#: Positions of the beta column's rows phi, p, r (d phi'/d beta, d p'/d beta, d r'/d beta) among the entries.
+BETA_COLUMN = (4, 8, 12)
+
+cache_per_machine(__file__)
+_JIT = {"cache": True, "error_model": "numpy", "nogil": True}
+
+
+@numba.njit(**_JIT)
+def _minor3(m, i, j, k):
+    """The principal minor of rows and columns i, j, k of the row-major 4x4 ``m``, as in
+    :func:`wingrock.model.characteristic.coefficients`."""
+    return (
+        m[4 * i + i] * (m[4 * j + j] * m[4 * k + k] - m[4 * j + k] * m[4 * k + j])
+        - m[4 * i + j] * (m[4 * j + i] * m[4 * k + k] - m[4 * j + k] * m[4 * k + i])
+        + m[4 * i + k] * (m[4 * j + i] * m[4 * k + j] - m[4 * j + j] * m[4 * k + i])
+    )
+
+
+@numba.njit(**_JIT)
+def _pair(m, r, c, d):
+    """The 2x2 minor of rows r, r + 1 and columns c, d of the row-major 4x4 ``m``."""
+    return m[4 * r + c] * m[4 * r + 4 + d] - m[4 * r + d] * m[4 * r + 4 + c]
+
+
+@numba.njit(**_JIT)
+def _coefficients(m, out):
+    """a1..a4 of (H1) of the row-major 4x4 ``m`` into ``out`` (4,)."""
+    out[0] = -(m[0] + m[5] + m[10] + m[15])
+    a2 = 0.0
+    for i in range(4):
+        for j in range(i + 1, 4):
+            a2 = a2 + (m[5 * i] * m[5 * j] - m[4 * i + j] * m[4 * j + i])
+    out[1] = a2
+    out[2] = -_minor3(m, 0, 1, 2) - _minor3(m, 0, 1, 3) - _minor3(m, 0, 2, 3) - _minor3(m, 1, 2, 3)
+    out[3] = (
+        _pair(m, 0, 0, 1) * _pair(m, 2, 2, 3)
+        - _pair(m, 0, 0, 2) * _pair(m, 2, 1, 3)
+        + _pair(m, 0, 0, 3) * _pair(m, 2, 1, 2)
+        + _pair(m, 0, 1, 2) * _pair(m, 2, 0, 3)
+        - _pair(m, 0, 1, 3) * _pair(m, 2, 0, 2)
+        + _pair(m, 0, 2, 3) * _pair(m, 2, 0, 1)
+    )
+
+
+@numba.njit(**_JIT)
+def class_coefficients(base, tables, rows, varying, beta_weights, coef, dutch_roll):
+    """The coefficients a1..a4 of the lateral block of each class at each angle, into ``coef`` (classes, angles,
+    4), and whether Eq. 8 has omega1^2 > 0 and Omega^2 > 0 there, into ``dutch_roll`` (classes, angles).
+
+    A class's entries at an angle are ``base`` (angles, :data:`N_ENTRIES`) plus, at the positions ``varying``
+    (the entries that depend on the choices), the rows ``rows[class]`` of ``tables`` (table rows,
+    angles * len(varying)), one row per choice of the class. ``beta_weights`` (angles, 3) are g/V cos alpha0,
+    sin alpha0 and cos alpha0, the weights of the beta column in omega1^2 as
+    :func:`wingrock.model.parametric.eq8_frequencies_squared` sums it."""
+    n_angles, n_varying = base.shape[0], varying.shape[0]
+    width = n_angles * n_varying
+    added = np.empty(width)
+    entries = np.empty(N_ENTRIES)
+    phi, p, r = BETA_COLUMN
+    for i in range(rows.shape[0]):
+        added[:] = 0.0
+        for t in range(rows.shape[1]):
+            row = tables[rows[i, t]]
+            for k in range(width):
+                added[k] += row[k]
+        for a in range(n_angles):
+            for k in range(N_ENTRIES):
+                entries[k] = base[a, k]
+            for v in range(n_varying):
+                entries[varying[v]] += added[a * n_varying + v]
+            _coefficients(entries, coef[i, a])
+            w = beta_weights[a]
+            w2 = -(w[0] * entries[phi] + w[1] * entries[p] - w[2] * entries[r])
+            dutch_roll[i, a] = (w2 > 0) & (-entries[PITCH] > 0)
+
+
+@numba.njit(**_JIT)
+def _hurwitz(a1, a2, a3, a4):
+    """(Delta_3, the sum of the absolute values of its terms), as :func:`wingrock.model.characteristic.hurwitz`."""
+    t0, t1, t2 = a1 * a2 * a3, a1 * a1 * a4, a3 * a3
+    return t0 - t1 - t2, abs(t0) + abs(t1) + t2
+
+
+@numba.njit(**_JIT)
+def _one_pair_sign(a1, a2, a3, a4, rtol):
+    """:func:`wingrock.model.characteristic.one_pair_sign` of one point."""
+    d3, d3_scale = _hurwitz(a1, a2, a3, a4)
+    c, c_scale = a2 * a2 + a1 * a3 - 4 * a4, a2 * a2 + abs(a1 * a3) + 4 * abs(a4)
+    p, p_scale = c - 4 * a2 * a2 / 3, c_scale + 4 * a2 * a2 / 3
+    q = -16 * a2**3 / 27 + 2 * a2 * c / 3 - d3
+    q_scale = 16 * abs(a2) ** 3 / 27 + 2 * abs(a2) * c_scale / 3 + d3_scale
+    D = (q / 2) ** 2 + (p / 3) ** 3
+    decides = (
+        (a1 > 0)
+        & (a2 > 0)
+        & (a3 > 0)
+        & (a4 > 0)
+        & (D > rtol * ((q_scale / 2) ** 2 + (p_scale / 3) ** 3))
+        & (abs(d3) > rtol * d3_scale)
+    )
+    if not decides:
+        return 0.0
+    return 1.0 if d3 < 0 else -1.0
+
+
+@numba.njit(**_JIT)
+def _resolvent_root(a1, a2, a3, a4):
+    """:func:`wingrock.model.characteristic.resolvent_root` of one point."""
+    b, c, d = -2 * a2, a2 * a2 + a1 * a3 - 4 * a4, -_hurwitz(a1, a2, a3, a4)[0]
+    p, q = c - b * b / 3, 2 * b**3 / 27 - b * c / 3 + d
+    D = (q / 2) ** 2 + (p / 3) ** 3
+    if D > 0:
+        root = np.sqrt(D)
+        v = np.cbrt(-q / 2 + root) + np.cbrt(-q / 2 - root)
+    else:
+        r = np.sqrt(np.maximum(-p / 3, 0.0))
+        theta = np.arccos(np.minimum(np.maximum(-q / 2 / r**3, -1.0), 1.0))
+        v = 2 * r * np.cos((theta + 2 * np.pi) / 3)
+    u = v - b / 3
+    for _ in range(2):
+        value, slope = ((u + b) * u + c) * u + d, (3 * u + 2 * b) * u + c
+        u = u - (value / slope if slope != 0 else 0.0)
+    return u
+
+
+@numba.njit(**_JIT)
+def _factored_sign(a1, a2, a3, a4, rtol):
+    """:func:`wingrock.model.characteristic._factored_sign` of one point."""
+    u = _resolvent_root(a1, a2, a3, a4)
+    root = np.sqrt(a1 * a1 - 4 * u)
+    big = -(a1 + np.copysign(root, a1)) / 2
+    S1 = big
+    S2 = u / big if big != 0 else 0.0
+    P1 = (-a3 - S1 * (a2 - u)) / (S2 - S1)
+    P2 = a2 - u - P1
+    rho = np.maximum(np.maximum(abs(S1), abs(S2)), np.sqrt(np.maximum(abs(P1), abs(P2))))
+    d1, d2 = S1 * S1 - 4 * P1, S2 * S2 - 4 * P2
+    tol, tol2 = rtol * rho, rtol * rho * rho
+    c = a2 * a2 + a1 * a3 - 4 * a4
+    simple = abs((3 * u - 4 * a2) * u + c) > rtol * (3 * u * u + 4 * abs(a2 * u) + abs(c))
+    back = (
+        abs(-(S1 + S2) - a1) <= rtol * rho
+        and abs(P1 + P2 + S1 * S2 - a2) <= rtol * rho**2
+        and abs(-(S1 * P2 + S2 * P1) - a3) <= rtol * rho**3
+        and abs(P1 * P2 - a4) <= rtol * rho**4
+    )
+    S_dr = S1 if d1 < d2 else S2
+    d_dr = np.minimum(d1, d2)
+    clear = simple and abs(S2 - S1) > tol and abs(d1) > tol2 and abs(d2) > tol2 and back
+    oscillatory = d_dr < 0
+    clear = clear and (not oscillatory or (abs(d1 - d2) > tol2 and abs(S_dr) > tol))
+    if not clear:
+        return 0.0
+    if not oscillatory:
+        return np.nan
+    return 1.0 if S_dr >= 0 else -1.0
+
+
+@numba.njit(**_JIT)
+def _dutch_roll_signs(a, rtol, out):
+    """:func:`dutch_roll_sign` of coefficients ``a`` (points, 4) into ``out`` (points,), with the margin ``rtol``
+    (an argument, not a global: numba would keep a global's value in its cache when only its module changes)."""
+    for i in range(a.shape[0]):
+        a1, a2, a3, a4 = a[i, 0], a[i, 1], a[i, 2], a[i, 3]
+        sign = _one_pair_sign(a1, a2, a3, a4, rtol)
+        out[i] = sign if sign != 0 else _factored_sign(a1, a2, a3, a4, rtol)
+
+
+def dutch_roll_sign(a) -> np.ndarray:
+    """The sign of Re lambda_DR where the polynomial decides it, as
+    :func:`wingrock.model.characteristic.dutch_roll_sign`: +1 (Re >= 0), -1 (Re < 0), nan (no complex pair: no
+    Dutch roll), 0 where the eigenvalues must decide. ``a``: coefficients (..., 4)."""
+    a = np.ascontiguousarray(a, dtype=float)
+    out = np.empty(a.shape[:-1])
+    _dutch_roll_signs(a.reshape(-1, 4), CERTAIN_RTOL, out.reshape(-1))
+    return out
+
+
+def compile_all() -> bool:
+    """Compile every function of the module on arguments of the types the scan passes, or load them from the
+    cache: for a benchmark to time that apart from the work. Whether any was compiled (not in the cache)."""
+    coef, flags = np.empty((1, 1, 4)), np.empty((1, 1), dtype=bool)
+    base, tables, rows = np.zeros((1, N_ENTRIES)), np.zeros((1, 1)), np.zeros((1, 1), dtype=np.int64)
+    class_coefficients(base, tables, rows, np.zeros(1, dtype=np.int64), np.zeros((1, 3)), coef, flags)
+    dutch_roll_sign(np.ones((1, 4)))
+    return any(sum(f.stats.cache_misses.values()) for f in (class_coefficients, _dutch_roll_signs))
