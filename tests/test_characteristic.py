@@ -89,7 +89,8 @@ def test_ten_thousand_random_classes_have_the_eigenvalue_routes_onsets_and_class
     old = ensemble.scan_classes(ens, classes, crit, route="eigenvalues")
     for key in ("crossings", "linear_consistent"):
         np.testing.assert_array_equal(new[key], old[key])
-    # Re lambda_DR at the two angles: the same lateral blocks summed in another order, so equal to the rounding of
+    # Re lambda_DR at the two angles: the root of the characteristic polynomial of the same lateral blocks (their
+    # terms summed in another order) polished to the rounding of its coefficients, so equal to the rounding of
     # eigenvalues of size about 5 rad/s, on either side of zero alike
     for key in ("re_stable", "re_wing_rock"):
         np.testing.assert_allclose(new[key], old[key], rtol=0, atol=1e-12)
@@ -135,6 +136,10 @@ def test_newton_kept_in_the_bracket_finds_the_roots():
     got, last = characteristic.newton(f, lo, hi, f(lo, slice(None))[0], f(hi, slice(None))[0], 1e-12)
     np.testing.assert_allclose(got, roots, rtol=0, atol=1e-12)
     np.testing.assert_allclose(last[:, 0], roots, rtol=0, atol=1e-9)
+    # first guesses: one inside its bracket (taken), one outside and one missing (the regula-falsi point instead)
+    start = np.array([1.5, 5.0, np.nan])
+    got, _ = characteristic.newton(f, lo, hi, f(lo, slice(None))[0], f(hi, slice(None))[0], 1e-12, start=start)
+    np.testing.assert_allclose(got, roots, rtol=0, atol=1e-12)
 
 
 @pytest.fixture(scope="module")
@@ -341,3 +346,55 @@ def test_the_coefficients_of_classes_are_those_of_their_jacobians(paper_ensemble
     clear = (np.abs(w2) > 1e-12) & (np.abs(W2) > 1e-12)
     np.testing.assert_array_equal(dutch_roll[clear], ((w2 > 0) & (W2 > 0))[clear])
     assert clear.mean() > 0.99
+
+
+def test_the_compiled_dutch_roll_real_part_is_the_eigenvalues():
+    """quartic.dutch_roll_real against the Dutch-roll eigenvalue (the oscillatory one of largest imaginary part)
+    of random blocks: where it decides, nan exactly where the block has no complex pair and otherwise the real
+    part to 1e-12 of the eigenvalue's modulus (the root polished to the rounding of the coefficients), with the
+    sign quartic.dutch_roll_sign gives; a pair on the imaginary axis is left to the eigenvalues."""
+    rng = np.random.default_rng(9)
+    A = rng.normal(size=(40_000, 4, 4)) * rng.uniform(0.05, 3, size=(40_000, 1, 1))
+    A[:100] = np.diag([0.0, 0.0, -1.0, -3.0])
+    A[:100, 0, 1], A[:100, 1, 0] = 2.0, -2.0  # +-2i
+    a = characteristic.coefficients(A)
+    real, decided = quartic.dutch_roll_real(a)
+    lam = np.linalg.eigvals(A)
+    imag = np.where(lam.imag > 1e-9, lam.imag, -np.inf)
+    pair = np.take_along_axis(lam, np.argmax(imag, axis=1)[:, None], axis=1)[:, 0]
+    pair[~np.isfinite(imag.max(axis=1))] = np.nan
+    assert not decided[:100].any() and decided[100:].mean() > 0.999
+    real, pair = real[decided], pair[decided]
+    np.testing.assert_array_equal(np.isnan(real), np.isnan(pair))
+    assert 1000 < np.isnan(real).sum() < len(real) - 1000
+    np.testing.assert_array_less(np.abs(real - pair.real)[np.isfinite(real)], 1e-12 * np.abs(pair)[np.isfinite(real)])
+    sign = quartic.dutch_roll_sign(a)[decided]
+    np.testing.assert_array_equal(sign, np.where(np.isnan(real), np.nan, np.where(real >= 0, 1.0, -1.0)))
+
+
+def test_the_interpolated_starts_are_near_the_onsets(paper_ensemble):
+    """_interpolated_roots: the root of the cubic through Delta_3 at four scan points around each onset's bracket
+    lies in the bracket and within 1e-3 deg (a 250th of the scan step) of the onset at nineteen brackets in
+    twenty, at a tenth of the distance of the regula-falsi point for most; where Delta_3 is a cubic in alpha0, its
+    root, in the first and last brackets of the scan (their four points the scan's first or last) as in between."""
+    ens, crit, classes, old = paper_ensemble
+    grid = np.linspace(*ens.model.validity, N_SCAN)
+    lin = ensemble._Linear(ens, np.radians(grid))
+    rows = np.flatnonzero(np.isfinite(old["onset_deg"]))
+    coef, _ = lin.coefficients(lin.rows(classes[rows]))
+    first = np.searchsorted(grid, old["onset_deg"][rows]) - 1
+    start = ensemble._interpolated_roots(grid, coef, first)
+    inside = np.isfinite(start)
+    assert np.all((start[inside] > grid[first[inside]]) & (start[inside] < grid[first[inside] + 1]))
+    assert np.mean(np.abs(start - old["onset_deg"][rows]) < 1e-3) > 0.95
+    d3 = characteristic.hurwitz(coef)[0][np.arange(len(rows))[:, None], first[:, None] + [0, 1]]
+    falsi = grid[first + 1] - d3[:, 1] * (grid[first + 1] - grid[first]) / (d3[:, 1] - d3[:, 0])
+    closer = np.abs(start - old["onset_deg"][rows]) < 0.1 * np.abs(falsi - old["onset_deg"][rows])
+    assert closer.mean() > 0.8
+    # Delta_3 = -a4 where a1 = 1 and a3 = 0: a cubic with one real root r
+    roots = np.array([grid[0] + 0.1, grid[40] + 0.2, grid[-1] - 0.05])
+    cubic = (grid[None, :] - roots[:, None]) * ((grid[None, :] - 30) ** 2 + 1)
+    coef = np.zeros((3, N_SCAN, 4))
+    coef[..., 0], coef[..., 3] = 1.0, -cubic
+    got = ensemble._interpolated_roots(grid, coef, np.array([0, 40, N_SCAN - 2]))
+    np.testing.assert_allclose(got, roots, rtol=0, atol=1e-12)

@@ -257,15 +257,18 @@ def illinois(f, lo, hi, f_lo, f_hi, xtol: float, iterations: int = 100, *, bisec
     return x
 
 
-def newton(f, lo, hi, f_lo, f_hi, xtol: float, iterations: int = 100) -> tuple[np.ndarray, np.ndarray]:
+def newton(f, lo, hi, f_lo, f_hi, xtol: float, iterations: int = 100, start=None) -> tuple[np.ndarray, np.ndarray]:
     """Roots of ``f`` in the brackets [lo, hi] (f_lo, f_hi of opposite signs), vectorised: Newton's method kept
-    in the bracket, from its regula-falsi point, each bracket until its step is below ``xtol``; a step that would
-    leave the bracket (or a zero or non-finite slope) bisects it instead. ``f(x, rows)`` gives (the values, their
-    slopes, whatever else the caller keeps of the last evaluation) at ``x`` for the brackets ``rows``.
-    Returns (the roots, the rows' last extras stacked in row order)."""
+    in the bracket, from ``start`` where given and inside the bracket, else from its regula-falsi point, each
+    bracket until its step is below ``xtol``; a step that would leave the bracket (or a zero or non-finite slope)
+    bisects it instead. ``f(x, rows)`` gives (the values, their slopes, whatever else the caller keeps of the last
+    evaluation) at ``x`` for the brackets ``rows``. Returns (the roots, the rows' last extras stacked in row
+    order)."""
     a, b = np.array(lo, dtype=float), np.array(hi, dtype=float)
     fa = np.array(f_lo, dtype=float)
     x = b - np.asarray(f_hi) * (b - a) / (np.asarray(f_hi) - fa)
+    if start is not None:
+        x = np.where(np.isfinite(start), start, x)
     x = np.where(np.isfinite(x) & (x > np.minimum(a, b)) & (x < np.maximum(a, b)), x, (a + b) / 2)
     extra = None
     active = np.arange(len(x))

@@ -2,7 +2,8 @@
 
 :func:`class_coefficients` gives the coefficients a1..a4 (H1) of the lateral blocks of many linear classes of an
 ensemble on a scan of angles, each block summed from per-choice tables of its entries and never stored, and
-whether Eq. 8 has a Dutch roll there; :func:`dutch_roll_sign` gives the sign of Re lambda_DR from coefficients.
+whether Eq. 8 has a Dutch roll there; :func:`dutch_roll_sign` gives the sign of Re lambda_DR from coefficients
+and :func:`dutch_roll_real` its value, the root of the Dutch-roll factor polished by Newton's method.
 The formulas, and the order of their operations, are those of the numpy functions of
 :mod:`wingrock.model.characteristic` (:func:`~wingrock.model.characteristic.coefficients`,
 :func:`~wingrock.model.characteristic.dutch_roll_sign`), which stay the reference the tests hold these to: a
@@ -22,7 +23,15 @@ import numpy as np
 from wingrock.model.characteristic import CERTAIN_RTOL
 from wingrock.numerics.codegen import cache_per_machine
 
-__all__ = ["N_ENTRIES", "PITCH", "BETA_COLUMN", "class_coefficients", "dutch_roll_sign", "compile_all"]
+__all__ = [
+    "N_ENTRIES",
+    "PITCH",
+    "BETA_COLUMN",
+    "class_coefficients",
+    "dutch_roll_sign",
+    "dutch_roll_real",
+    "compile_all",
+]
 
 #: The entries of a point: the lateral block row-major (states beta, phi, p, r), then dq'/dtheta (Omega^2 = -it).
 N_ENTRIES = 17
@@ -81,18 +90,27 @@ def class_coefficients(base, tables, rows, varying, beta_weights, coef, dutch_ro
     (the entries that depend on the choices), the rows ``rows[class]`` of ``tables`` (table rows,
     angles * len(varying)), one row per choice of the class. ``beta_weights`` (angles, 3) are g/V cos alpha0,
     sin alpha0 and cos alpha0, the weights of the beta column in omega1^2 as
-    :func:`wingrock.model.parametric.eq8_frequencies_squared` sums it."""
+    :func:`wingrock.model.parametric.eq8_frequencies_squared` sums it.
+
+    The table rows are added in order, from zero; the partial sums of a class are kept, so that the next class
+    adds only its rows from the first that differs (classes in the order of their indices share their first
+    choices)."""
     n_angles, n_varying = base.shape[0], varying.shape[0]
     width = n_angles * n_varying
-    added = np.empty(width)
+    n_choices = rows.shape[1]
+    partial = np.zeros((n_choices + 1, width))  # partial[t]: the sum of the class's first t rows
+    added = partial[n_choices]
     entries = np.empty(N_ENTRIES)
     phi, p, r = BETA_COLUMN
     for i in range(rows.shape[0]):
-        added[:] = 0.0
-        for t in range(rows.shape[1]):
-            row = tables[rows[i, t]]
+        first = 0
+        if i > 0:
+            while first < n_choices and rows[i, first] == rows[i - 1, first]:
+                first += 1
+        for t in range(first, n_choices):
+            row, before, after = tables[rows[i, t]], partial[t], partial[t + 1]
             for k in range(width):
-                added[k] += row[k]
+                after[k] = before[k] + row[k]
         for a in range(n_angles):
             for k in range(N_ENTRIES):
                 entries[k] = base[a, k]
@@ -154,8 +172,10 @@ def _resolvent_root(a1, a2, a3, a4):
 
 
 @numba.njit(**_JIT)
-def _factored_sign(a1, a2, a3, a4, rtol):
-    """:func:`wingrock.model.characteristic._factored_sign` of one point."""
+def _dutch_roll_factor(a1, a2, a3, a4, rtol):
+    """The real factorisation (H6) of one point, as :func:`wingrock.model.characteristic._factored_sign` makes it:
+    (S of the Dutch roll's factor s^2 - S s + P, that factor's discriminant S^2 - 4 P (< 0: a complex pair; the
+    factor of the smaller, of larger imaginary part), whether every choice clears rounding by ``rtol``)."""
     u = _resolvent_root(a1, a2, a3, a4)
     root = np.sqrt(a1 * a1 - 4 * u)
     big = -(a1 + np.copysign(root, a1)) / 2
@@ -177,13 +197,37 @@ def _factored_sign(a1, a2, a3, a4, rtol):
     S_dr = S1 if d1 < d2 else S2
     d_dr = np.minimum(d1, d2)
     clear = simple and abs(S2 - S1) > tol and abs(d1) > tol2 and abs(d2) > tol2 and back
-    oscillatory = d_dr < 0
-    clear = clear and (not oscillatory or (abs(d1 - d2) > tol2 and abs(S_dr) > tol))
+    clear = clear and (not d_dr < 0 or (abs(d1 - d2) > tol2 and abs(S_dr) > tol))
+    return S_dr, d_dr, clear
+
+
+@numba.njit(**_JIT)
+def _factored_sign(a1, a2, a3, a4, rtol):
+    """:func:`wingrock.model.characteristic._factored_sign` of one point."""
+    S_dr, d_dr, clear = _dutch_roll_factor(a1, a2, a3, a4, rtol)
     if not clear:
         return 0.0
-    if not oscillatory:
+    if not d_dr < 0:
         return np.nan
     return 1.0 if S_dr >= 0 else -1.0
+
+
+@numba.njit(**_JIT)
+def _dutch_roll_reals(a, rtol, real, decided):
+    """:func:`dutch_roll_real` of coefficients ``a`` (points, 4) into ``real`` and ``decided`` (points,)."""
+    for i in range(a.shape[0]):
+        a1, a2, a3, a4 = a[i, 0], a[i, 1], a[i, 2], a[i, 3]
+        S, d, clear = _dutch_roll_factor(a1, a2, a3, a4, rtol)
+        decided[i] = clear
+        real[i] = np.nan
+        if clear and d < 0:
+            lam = complex(S / 2, np.sqrt(-d) / 2)
+            for _ in range(2):  # Newton's method on (H1): the root to the rounding of the coefficients
+                value = (((lam + a1) * lam + a2) * lam + a3) * lam + a4
+                slope = ((4 * lam + 3 * a1) * lam + 2 * a2) * lam + a3
+                if slope != 0:
+                    lam = lam - value / slope
+            real[i] = lam.real
 
 
 @numba.njit(**_JIT)
@@ -206,6 +250,18 @@ def dutch_roll_sign(a) -> np.ndarray:
     return out
 
 
+def dutch_roll_real(a) -> tuple[np.ndarray, np.ndarray]:
+    """(Re lambda_DR, nan without a complex pair, whether the polynomial decided) for coefficients ``a`` (..., 4):
+    the Dutch-roll factor of the real factorisation (H6) where every choice of it clears rounding by
+    :data:`~wingrock.model.characteristic.CERTAIN_RTOL` (as :func:`dutch_roll_sign` decides), its root polished by
+    Newton's method on (H1), so that it is the eigenvalue to the rounding of the coefficients; where the
+    factorisation does not decide (``decided`` False), the eigenvalues must (the value there is nan)."""
+    a = np.ascontiguousarray(a, dtype=float)
+    real, decided = np.empty(a.shape[:-1]), np.empty(a.shape[:-1], dtype=bool)
+    _dutch_roll_reals(a.reshape(-1, 4), CERTAIN_RTOL, real.reshape(-1), decided.reshape(-1))
+    return real, decided
+
+
 def compile_all() -> bool:
     """Compile every function of the module on arguments of the types the scan passes, or load them from the
     cache: for a benchmark to time that apart from the work. Whether any was compiled (not in the cache)."""
@@ -213,4 +269,5 @@ def compile_all() -> bool:
     base, tables, rows = np.zeros((1, N_ENTRIES)), np.zeros((1, 1)), np.zeros((1, 1), dtype=np.int64)
     class_coefficients(base, tables, rows, np.zeros(1, dtype=np.int64), np.zeros((1, 3)), coef, flags)
     dutch_roll_sign(np.ones((1, 4)))
-    return any(sum(f.stats.cache_misses.values()) for f in (class_coefficients, _dutch_roll_signs))
+    dutch_roll_real(np.ones((1, 4)))
+    return any(sum(f.stats.cache_misses.values()) for f in (class_coefficients, _dutch_roll_signs, _dutch_roll_reals))

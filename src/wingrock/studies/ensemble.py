@@ -293,11 +293,12 @@ def scan_classes(ens: Ensemble, classes, crit: dict, batch: int | None = None, *
     coefficients summed point by point from the tables of :class:`_Linear` (:meth:`_Linear.coefficients`) and
     the sign from them (:func:`wingrock.numerics.quartic.dutch_roll_sign`, the eigenvalues where it cannot
     decide), the onset as the root of the Hurwitz determinant Delta_3 (:func:`_refine_hurwitz`, once for the
-    onsets of every batch) and Re lambda_DR at the stable and wing-rock angles from the eigenvalues of the
-    lateral blocks of :meth:`_Linear.lateral`; ``route="eigenvalues"``: the Dutch-roll eigenvalues of the full
-    Jacobians at every scan point and the onset as the root of Re lambda_DR (refined to 1e-8 deg), the check.
-    Both give the same crossings; Re lambda_DR at the two angles agrees to rounding (the lateral blocks are the
-    same sums of the terms in another order). ``batch``: classes per vectorised step, :data:`_BATCH` of the
+    onsets of every batch) and Re lambda_DR at the stable and wing-rock angles as the root of the polynomial's
+    Dutch-roll factor (:func:`_dutch_roll_real`); ``route="eigenvalues"``: the Dutch-roll eigenvalues of the
+    full Jacobians at every scan point and the onset as the root of Re lambda_DR (refined to 1e-8 deg), the
+    check. Both give the same crossings; Re lambda_DR at the two angles agrees to rounding (the root of the
+    polynomial of the same lateral blocks, their terms summed in another order, polished to the rounding of its
+    coefficients). ``batch``: classes per vectorised step, :data:`_BATCH` of the
     route by default."""
     if route not in _BATCH:
         raise ValueError(f"route must be 'polynomial' or 'eigenvalues', not {route!r}")
@@ -321,7 +322,7 @@ def scan_classes(ens: Ensemble, classes, crit: dict, batch: int | None = None, *
             r = real[:, :N_SCAN]
         else:
             picks = lin.rows(classes[sl])  # the same rows of either angles' tables
-            real = m.dutch_roll_real(angles[N_SCAN:], m.nominal, _as_full(*at.lateral(picks[:, None], [0, 1])))
+            real = _dutch_roll_real(m, at, picks)
             coef, dutch_roll = lin.coefficients(picks)
             r, decided = _decide(m, m.nominal, coef, dutch_roll, lambda i, a, picks=picks: lin.lateral(picks[i], a)[0])
         out["re_stable"][sl], out["re_wing_rock"][sl] = real[:, -2], real[:, -1]
@@ -341,7 +342,10 @@ def scan_classes(ens: Ensemble, classes, crit: dict, batch: int | None = None, *
         else:
             P = ens.parameters(ens.class_choices(classes[s + rows]))
             ends = (rows, first[rows]), (rows, first[rows] + 1)
-            pending.append((s + rows, P, lo, hi, coef[ends[0]], coef[ends[1]], decided[ends[0]] & decided[ends[1]]))
+            start = _interpolated_roots(grid, coef[rows], first[rows])
+            pending.append(
+                (s + rows, P, lo, hi, coef[ends[0]], coef[ends[1]], decided[ends[0]] & decided[ends[1]], start)
+            )
     if pending:
         where, *brackets = (np.concatenate(x) for x in zip(*pending))
         out["onset_deg"][where] = _refine_hurwitz(m, *brackets)
@@ -351,6 +355,22 @@ def scan_classes(ens: Ensemble, classes, crit: dict, batch: int | None = None, *
         & (out["re_wing_rock"] > 0)
     )
     return out
+
+
+def _dutch_roll_real(model, lin: _Linear, rows) -> np.ndarray:
+    """Re lambda_DR (classes, angles of ``lin``) of the classes of table rows ``rows`` where Eq. 8 has a Dutch
+    roll, nan elsewhere (as :meth:`~wingrock.model.parametric.ParametricModel.dutch_roll_real`): the root of the
+    Dutch-roll factor of their characteristic polynomials (:func:`wingrock.numerics.quartic.dutch_roll_real`),
+    the Dutch-roll eigenvalues of their lateral blocks where it does not decide."""
+    from wingrock.numerics import quartic  # numba: only where the polynomial route runs
+
+    coef, dutch_roll = lin.coefficients(rows)
+    real, decided = quartic.dutch_roll_real(coef)
+    rest = np.nonzero(dutch_roll & ~decided)
+    if len(rest[0]):
+        blocks = lin.lateral(rows[rest[0]], rest[1])[0]
+        real[rest] = model.dutch_roll(None, model.nominal, J=_as_full(blocks)).real
+    return np.where(dutch_roll, real, np.nan)
 
 
 def _dutch_roll_signs(model, alpha0_rad, A, pitch, P=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -402,13 +422,41 @@ def _delta_3(model, P, alpha0_deg) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return d3.real, d3.imag / step * (np.pi / 180), coef.real
 
 
-def _refine_hurwitz(model, P, lo, hi, coef_lo, coef_hi, decided) -> np.ndarray:
+def _interpolated_roots(grid, coef, first) -> np.ndarray:
+    """First guesses of the roots of Delta_3 in the brackets [grid[first], grid[first + 1]] (deg) of rows of
+    coefficients ``coef`` (rows, scan points, 4) of (H1) on ``grid``: the root in the bracket of the cubic through
+    Delta_3 at four scan points around it (the bracket and its neighbours; the first or last four at an end of
+    the scan), by Newton's method on the cubic from the regula-falsi point; nan where it leaves the bracket.
+    Newton's method on Delta_3 from there (:func:`_refine_hurwitz`) needs one step fewer than from the
+    regula-falsi point."""
+    left = np.clip(first - 1, 0, len(grid) - 4)
+    points = left[:, None] + np.arange(4)
+    x = grid[points]
+    f = characteristic.hurwitz(np.take_along_axis(coef, points[..., None], axis=1))[0]
+    lo, hi = grid[first], grid[first + 1]
+    f_lo, f_hi = f[np.arange(len(f)), first - left], f[np.arange(len(f)), first + 1 - left]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # Newton's divided differences: f0 + f01 (t - x0) + f012 (t - x0)(t - x1) + f0123 (t - x0)(t - x1)(t - x2)
+        d1 = np.diff(f, axis=1) / np.diff(x, axis=1)
+        d2 = (d1[:, 1:] - d1[:, :-1]) / (x[:, 2:] - x[:, :-2])
+        d3 = (d2[:, 1] - d2[:, 0]) / (x[:, 3] - x[:, 0])
+        t = hi - f_hi * (hi - lo) / (f_hi - f_lo)
+        for _ in range(4):
+            u0, u1, u2 = t - x[:, 0], t - x[:, 1], t - x[:, 2]
+            value = f[:, 0] + u0 * (d1[:, 0] + u1 * (d2[:, 0] + u2 * d3))
+            slope = d1[:, 0] + d2[:, 0] * (u0 + u1) + d3 * (u1 * u2 + u0 * u2 + u0 * u1)
+            t = t - value / slope
+    return np.where(np.isfinite(t) & (t > lo) & (t < hi), t, np.nan)
+
+
+def _refine_hurwitz(model, P, lo, hi, coef_lo, coef_hi, decided, start=None) -> np.ndarray:
     """The onset in [lo, hi] per row of P as the root of Delta_3 (Eq. H2 of :mod:`wingrock.model.characteristic`)
-    by :func:`wingrock.model.characteristic.newton` (the slope by a complex step in alpha0) to
-    :data:`wingrock.model.parametric.ONSET_XTOL_DEG`, where both ends were decided by the polynomial, Delta_3
-    changes sign between them and the root is the Dutch roll on the imaginary axis (H4); the other rows (where
-    another factor of Delta_3 changes sign as well, as where the Dutch roll jumps from one complex pair to the
-    other) as the sign change of Re lambda_DR by the eigenvalues, by bisection."""
+    by :func:`wingrock.model.characteristic.newton` (the slope by a complex step in alpha0, from ``start`` where
+    given, e.g. :func:`_interpolated_roots`) to :data:`wingrock.model.parametric.ONSET_XTOL_DEG`, where both ends
+    were decided by the polynomial, Delta_3 changes sign between them and the root is the Dutch roll on the
+    imaginary axis (H4); the other rows (where another factor of Delta_3 changes sign as well, as where the Dutch
+    roll jumps from one complex pair to the other) as the sign change of Re lambda_DR by the eigenvalues, by
+    bisection."""
 
     def delta_3(x, rows):
         return _delta_3(model, P[idx[rows]], x)
@@ -419,7 +467,13 @@ def _refine_hurwitz(model, P, lo, hi, coef_lo, coef_hi, decided) -> np.ndarray:
     idx = np.flatnonzero(usable)
     if len(idx):
         root, at_root = characteristic.newton(
-            delta_3, lo[idx], hi[idx], f_lo[idx], f_hi[idx], parametric.ONSET_XTOL_DEG
+            delta_3,
+            lo[idx],
+            hi[idx],
+            f_lo[idx],
+            f_hi[idx],
+            parametric.ONSET_XTOL_DEG,
+            start=None if start is None else start[idx],
         )
         good = characteristic.crossing_is_dutch_roll(at_root)
         out[idx[good]] = root[good]
