@@ -260,3 +260,27 @@ def test_the_key_follows_the_generators_code_not_its_descriptions():
     assert codegen._code_of(_described).replace("_described", "f") != codegen._code_of(_changed).replace(
         "_changed", "f"
     )
+
+
+def test_the_numba_modules_of_the_project_are_cached_per_machine():
+    """The integrator's and the polynomial route's numba functions are kept in the compile cache, each module's
+    in a folder named by its stem and the hash of its bytes (which every clone of the same version shares), not
+    in a ``__pycache__`` of the clone; other modules' functions keep numba's own locators."""
+    from wingrock.numerics import quartic
+
+    for module, functions in (
+        (dop853, [dop853.integrate]),
+        (quartic, [quartic.class_coefficients, quartic._dutch_roll_signs, quartic._dutch_roll_reals]),
+    ):
+        digest = hashlib.sha256(Path(module.__file__).read_bytes()).hexdigest()[:20]
+        for function in functions:
+            path = Path(function.stats.cache_path)
+            assert path.name == f"{Path(module.__file__).stem}_{digest}" and "__pycache__" not in path.parts
+    import numba
+
+    elsewhere = numba.njit(cache=True)(_unrelated)
+    assert Path(elsewhere.stats.cache_path).name == "__pycache__"
+
+
+def _unrelated(x):
+    return x + 1

@@ -305,7 +305,7 @@ def test_the_compiled_coefficients_are_those_of_the_blocks_they_sum():
     rng = np.random.default_rng(8)
     n_angles, n_classes = 7, 500
     varying = np.array([1, 4, 8, 9, 10, 11, 12, 14, 15, 16])  # a column, whole rows and dq'/dtheta
-    base = rng.normal(size=(n_angles, quartic.N_ENTRIES))
+    base = rng.normal(size=(n_angles, 17))  # the lateral block row-major, then dq'/dtheta
     tables = rng.normal(size=(9, n_angles, len(varying)))
     rows = np.stack([rng.integers(0, 4, n_classes), rng.integers(4, 6, n_classes), rng.integers(6, 9, n_classes)], -1)
     alpha = np.radians(np.linspace(15, 40, n_angles))
@@ -313,7 +313,7 @@ def test_the_compiled_coefficients_are_those_of_the_blocks_they_sum():
     gV = model.nominal[model.index["g"]] / model.nominal[model.index["V"]]
     weights = np.stack([gV * np.cos(alpha), np.sin(alpha), np.cos(alpha)], axis=-1)
     coef, flags = np.empty((n_classes, n_angles, 4)), np.empty((n_classes, n_angles), dtype=bool)
-    quartic.class_coefficients(base, tables.reshape(9, -1), rows, varying, weights, coef, flags)
+    quartic.class_coefficients(base, tables.reshape(9, -1), rows, varying, 16, weights, coef, flags)
     entries = np.repeat(base[None], n_classes, axis=0)
     entries[..., varying] += tables[rows].sum(axis=1)
     A = entries[..., :16].reshape(n_classes, n_angles, 4, 4)

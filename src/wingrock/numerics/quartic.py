@@ -11,8 +11,8 @@ point's work is a few hundred operations, which numpy spreads over dozens of tem
 size, here done in registers in one pass. Division follows numpy's rules (inf and nan, no exception), as the
 numpy route does under ``np.errstate``.
 
-The functions are compiled once per machine (:func:`wingrock.numerics.codegen.cache_per_machine`); the first
-import of the module on a machine compiles them.
+The functions are compiled once per machine (:func:`wingrock.numerics.codegen.cache_per_machine`): the first call
+of each on a machine compiles it, the processes after that load it from the cache.
 """
 
 from __future__ import annotations
@@ -23,22 +23,11 @@ import numpy as np
 from wingrock.model.characteristic import CERTAIN_RTOL
 from wingrock.numerics.codegen import cache_per_machine
 
-__all__ = [
-    "N_ENTRIES",
-    "PITCH",
-    "BETA_COLUMN",
-    "class_coefficients",
-    "dutch_roll_sign",
-    "dutch_roll_real",
-    "compile_all",
-]
+__all__ = ["class_coefficients", "dutch_roll_sign", "dutch_roll_real", "compile_all"]
 
-#: The entries of a point: the lateral block row-major (states beta, phi, p, r), then dq'/dtheta (Omega^2 = -it).
-N_ENTRIES = 17
-#: Position of dq'/dtheta among the entries.
-PITCH = 16
-#: Positions of the beta column's rows phi, p, r (d phi'/d beta, d p'/d beta, d r'/d beta) among the entries.
-BETA_COLUMN = (4, 8, 12)
+#: Positions of the beta column's rows phi, p, r (d phi'/d beta, d p'/d beta, d r'/d beta) in a lateral block
+#: row-major (states beta, phi, p, r).
+_BETA_COLUMN = (4, 8, 12)
 
 cache_per_machine(__file__)
 _JIT = {"cache": True, "error_model": "numpy", "nogil": True}
@@ -82,14 +71,15 @@ def _coefficients(m, out):
 
 
 @numba.njit(**_JIT)
-def class_coefficients(base, tables, rows, varying, beta_weights, coef, dutch_roll):
+def class_coefficients(base, tables, rows, varying, pitch, beta_weights, coef, dutch_roll):
     """The coefficients a1..a4 of the lateral block of each class at each angle, into ``coef`` (classes, angles,
     4), and whether Eq. 8 has omega1^2 > 0 and Omega^2 > 0 there, into ``dutch_roll`` (classes, angles).
 
-    A class's entries at an angle are ``base`` (angles, :data:`N_ENTRIES`) plus, at the positions ``varying``
-    (the entries that depend on the choices), the rows ``rows[class]`` of ``tables`` (table rows,
-    angles * len(varying)), one row per choice of the class. ``beta_weights`` (angles, 3) are g/V cos alpha0,
-    sin alpha0 and cos alpha0, the weights of the beta column in omega1^2 as
+    A class's entries at an angle are ``base`` (angles, entries) plus, at the positions ``varying`` (the entries
+    that depend on the choices), the rows ``rows[class]`` of ``tables`` (table rows, angles * len(varying)), one
+    row per choice of the class; the first 16 entries are the lateral block row-major (states beta, phi, p, r),
+    entry ``pitch`` is dq'/dtheta (minus Omega^2). ``beta_weights`` (angles, 3) are g/V cos alpha0, sin alpha0
+    and cos alpha0, the weights of the beta column in omega1^2 as
     :func:`wingrock.model.parametric.eq8_frequencies_squared` sums it.
 
     The table rows are added in order, from zero; the partial sums of a class are kept, so that the next class
@@ -100,8 +90,9 @@ def class_coefficients(base, tables, rows, varying, beta_weights, coef, dutch_ro
     n_choices = rows.shape[1]
     partial = np.zeros((n_choices + 1, width))  # partial[t]: the sum of the class's first t rows
     added = partial[n_choices]
-    entries = np.empty(N_ENTRIES)
-    phi, p, r = BETA_COLUMN
+    n_entries = base.shape[1]
+    entries = np.empty(n_entries)
+    phi, p, r = _BETA_COLUMN
     for i in range(rows.shape[0]):
         first = 0
         if i > 0:
@@ -112,14 +103,14 @@ def class_coefficients(base, tables, rows, varying, beta_weights, coef, dutch_ro
             for k in range(width):
                 after[k] = before[k] + row[k]
         for a in range(n_angles):
-            for k in range(N_ENTRIES):
+            for k in range(n_entries):
                 entries[k] = base[a, k]
             for v in range(n_varying):
                 entries[varying[v]] += added[a * n_varying + v]
             _coefficients(entries, coef[i, a])
             w = beta_weights[a]
             w2 = -(w[0] * entries[phi] + w[1] * entries[p] - w[2] * entries[r])
-            dutch_roll[i, a] = (w2 > 0) & (-entries[PITCH] > 0)
+            dutch_roll[i, a] = (w2 > 0) & (-entries[pitch] > 0)
 
 
 @numba.njit(**_JIT)
@@ -266,8 +257,8 @@ def compile_all() -> bool:
     """Compile every function of the module on arguments of the types the scan passes, or load them from the
     cache: for a benchmark to time that apart from the work. Whether any was compiled (not in the cache)."""
     coef, flags = np.empty((1, 1, 4)), np.empty((1, 1), dtype=bool)
-    base, tables, rows = np.zeros((1, N_ENTRIES)), np.zeros((1, 1)), np.zeros((1, 1), dtype=np.int64)
-    class_coefficients(base, tables, rows, np.zeros(1, dtype=np.int64), np.zeros((1, 3)), coef, flags)
+    base, tables, rows = np.zeros((1, 17)), np.zeros((1, 1)), np.zeros((1, 1), dtype=np.int64)
+    class_coefficients(base, tables, rows, np.zeros(1, dtype=np.int64), 16, np.zeros((1, 3)), coef, flags)
     dutch_roll_sign(np.ones((1, 4)))
     dutch_roll_real(np.ones((1, 4)))
     return any(sum(f.stats.cache_misses.values()) for f in (class_coefficients, _dutch_roll_signs, _dutch_roll_reals))

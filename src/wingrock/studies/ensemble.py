@@ -29,7 +29,7 @@ import numpy as np
 from wingrock.inputs.aircraft import SYMBOLS, Candidates
 from wingrock.model import characteristic, parametric
 from wingrock.model.parametric import ParametricModel
-from wingrock.model.states import LATERAL_Y_INDEX
+from wingrock.model.states import LATERAL_Y_INDEX, Y_NAMES
 from wingrock.paper.regime import N_SCAN
 
 __all__ = [
@@ -67,6 +67,13 @@ CRITERIA = {
 _STATED_KEY = {"amplitudes_deg": "limit_cycle_deg"}
 _STATES = tuple(s for s in SYMBOLS if s != "a0")
 _REFINE_XTOL_DEG = 1e-8
+#: The entries of the polynomial route at a scan point, as positions in the flattened Jacobian (6 x 6): the
+#: lateral block row-major (:data:`wingrock.model.states.LATERAL_Y_INDEX`), then dq'/dtheta (minus Omega^2 of
+#: Eq. 8) at :data:`_PITCH`.
+_ENTRIES = np.array(
+    [6 * i + j for i in LATERAL_Y_INDEX for j in LATERAL_Y_INDEX] + [6 * Y_NAMES.index("q") + Y_NAMES.index("theta")]
+)
+_PITCH = 16
 #: Classes per vectorised step of :func:`scan_classes` by route: the polynomial route's arrays are a few entries
 #: per scan point, so it takes larger steps (fewer calls, the same memory as the eigenvalue route's Jacobians).
 _BATCH = {"polynomial": 8192, "eigenvalues": 2048}
@@ -208,10 +215,10 @@ class Ensemble:
 
 class _Linear:
     """J(alpha0) = J_0 + sum_k C_k D_k on a set of angles, for the linear terms of an ensemble, and the entries of
-    the characteristic-polynomial route (the lateral block and dq'/dtheta, the layout of
-    :mod:`wingrock.numerics.quartic`) per linear class as a base plus one table row per id: a class picks one
-    candidate per id, and the linear terms of the candidates of different ids add, so the entries a class adds
-    to the base are the sum of what its choice of each id adds (an id of one linear class is in the base)."""
+    the characteristic-polynomial route (:data:`_ENTRIES`: the lateral block and dq'/dtheta) per linear class as
+    a base plus one table row per id: a class picks one candidate per id, and the linear terms of the
+    candidates of different ids add, so the entries a class adds to the base are the sum of what its choice of
+    each id adds (an id of one linear class is in the base)."""
 
     def __init__(self, ens: Ensemble, alpha0_rad):
         m = ens.model
@@ -224,12 +231,10 @@ class _Linear:
         J = m.jacobian(a[..., None], E)  # (..., K + 1, 6, 6)
         self.J0 = J[..., 0, :, :]  # the linear terms of the candidates at zero
         self.D = J[..., 1:, :, :] - J[..., :1, :, :]  # one per linear term, at coefficient 1
-        lateral = [6 * i + j for i in LATERAL_Y_INDEX for j in LATERAL_Y_INDEX]
-        entries = np.array([*lateral, 6 * 4 + 2])  # quartic.PITCH: dq'/dtheta
-        D = self.D.reshape(self.D.shape[:-2] + (36,))[..., entries]  # (angles, K, entries)
+        D = self.D.reshape(self.D.shape[:-2] + (36,))[..., _ENTRIES]  # (angles, K, entries)
         self.varying = np.flatnonzero(np.any(D != 0, axis=(0, 1)))  # the entries that depend on the choices
         D = D[..., self.varying]
-        self.base = np.ascontiguousarray(self.J0.reshape(self.J0.shape[:-2] + (36,))[..., entries])
+        self.base = np.ascontiguousarray(self.J0.reshape(self.J0.shape[:-2] + (36,))[..., _ENTRIES])
         # per id, what each of its linear classes adds (class, angles, varying), from its representative
         tables = []
         for j in range(len(ens.ids)):
@@ -266,7 +271,9 @@ class _Linear:
 
         coef = np.empty((len(rows), len(self.base), 4))
         dutch_roll = np.empty((len(rows), len(self.base)), dtype=bool)
-        quartic.class_coefficients(self.base, self.tables, rows, self.varying, self._beta_weights, coef, dutch_roll)
+        quartic.class_coefficients(
+            self.base, self.tables, rows, self.varying, _PITCH, self._beta_weights, coef, dutch_roll
+        )
         return coef, dutch_roll
 
     def lateral(self, rows, angles) -> tuple[np.ndarray, np.ndarray]:
@@ -281,7 +288,7 @@ class _Linear:
         for t in range(rows.shape[-1]):
             added += tables[rows[..., t], angles]
         out[..., self.varying] += added
-        return out[..., :16].reshape(shape + (4, 4)), out[..., 16]
+        return out[..., :_PITCH].reshape(shape + (4, 4)), out[..., _PITCH]
 
 
 def scan_classes(ens: Ensemble, classes, crit: dict, batch: int | None = None, *, route: str = "polynomial") -> dict:
@@ -298,8 +305,7 @@ def scan_classes(ens: Ensemble, classes, crit: dict, batch: int | None = None, *
     full Jacobians at every scan point and the onset as the root of Re lambda_DR (refined to 1e-8 deg), the
     check. Both give the same crossings; Re lambda_DR at the two angles agrees to rounding (the root of the
     polynomial of the same lateral blocks, their terms summed in another order, polished to the rounding of its
-    coefficients). ``batch``: classes per vectorised step, :data:`_BATCH` of the
-    route by default."""
+    coefficients). ``batch``: classes per vectorised step, :data:`_BATCH` of the route by default."""
     if route not in _BATCH:
         raise ValueError(f"route must be 'polynomial' or 'eigenvalues', not {route!r}")
     batch = _BATCH[route] if batch is None else batch
