@@ -77,6 +77,9 @@ _PITCH = 16
 #: Classes per vectorised step of :func:`scan_classes` by route: the polynomial route's arrays are a few entries
 #: per scan point, so it takes larger steps (fewer calls, the same memory as the eigenvalue route's Jacobians).
 _BATCH = {"polynomial": 8192, "eigenvalues": 2048}
+#: Onsets the polynomial route refines together (:func:`_refine_hurwitz`): enough that the calls' overhead is
+#: small against their work, few enough that the complex-step Jacobians of the model stay a few tens of MB.
+_REFINE_ROWS = 8192
 
 
 def criteria(configured: dict, stated: dict) -> dict:
@@ -299,13 +302,14 @@ def scan_classes(ens: Ensemble, classes, crit: dict, batch: int | None = None, *
     ``route="polynomial"``: the signs of Re lambda_DR on the scan from the characteristic polynomial, its
     coefficients summed point by point from the tables of :class:`_Linear` (:meth:`_Linear.coefficients`) and
     the sign from them (:func:`wingrock.numerics.quartic.dutch_roll_sign`, the eigenvalues where it cannot
-    decide), the onset as the root of the Hurwitz determinant Delta_3 (:func:`_refine_hurwitz`, once for the
-    onsets of every batch) and Re lambda_DR at the stable and wing-rock angles as the root of the polynomial's
-    Dutch-roll factor (:func:`_dutch_roll_real`); ``route="eigenvalues"``: the Dutch-roll eigenvalues of the
-    full Jacobians at every scan point and the onset as the root of Re lambda_DR (refined to 1e-8 deg), the
-    check. Both give the same crossings; Re lambda_DR at the two angles agrees to rounding (the root of the
-    polynomial of the same lateral blocks, their terms summed in another order, polished to the rounding of its
-    coefficients). ``batch``: classes per vectorised step, :data:`_BATCH` of the route by default."""
+    decide), the onset as the root of the Hurwitz determinant Delta_3 (:func:`_refine_hurwitz`, for the onsets
+    of several batches at once, :data:`_REFINE_ROWS`) and Re lambda_DR at the stable and wing-rock angles as the
+    root of the polynomial's Dutch-roll factor (:func:`_dutch_roll_real`); ``route="eigenvalues"``: the
+    Dutch-roll eigenvalues of the full Jacobians at every scan point and the onset as the root of Re lambda_DR
+    (refined to 1e-8 deg), the check. Both give the same crossings; Re lambda_DR at the two angles agrees to
+    rounding (the root of the polynomial of the same lateral blocks, their terms summed in another order,
+    polished to the rounding of its coefficients). ``batch``: classes per vectorised step, :data:`_BATCH` of the
+    route by default."""
     if route not in _BATCH:
         raise ValueError(f"route must be 'polynomial' or 'eigenvalues', not {route!r}")
     batch = _BATCH[route] if batch is None else batch
@@ -319,7 +323,13 @@ def scan_classes(ens: Ensemble, classes, crit: dict, batch: int | None = None, *
         lin = at = _Linear(ens, angles)
     out = {k: np.full(len(classes), np.nan) for k in ("onset_deg", "re_stable", "re_wing_rock")}
     out["crossings"] = np.zeros(len(classes), dtype=int)
-    pending = []  # the polynomial route's brackets of the onsets, refined together after the last batch
+    pending = []  # the polynomial route's brackets of the onsets, refined together (_REFINE_ROWS)
+
+    def refine():
+        where, *brackets = (np.concatenate(x) for x in zip(*pending))
+        out["onset_deg"][where] = _refine_hurwitz(m, *brackets)
+        pending.clear()
+
     for s in range(0, len(classes), batch):
         sl = slice(s, s + batch)
         if route == "eigenvalues":
@@ -352,9 +362,10 @@ def scan_classes(ens: Ensemble, classes, crit: dict, batch: int | None = None, *
             pending.append(
                 (s + rows, P, lo, hi, coef[ends[0]], coef[ends[1]], decided[ends[0]] & decided[ends[1]], start)
             )
+            if sum(len(x[0]) for x in pending) >= _REFINE_ROWS:
+                refine()
     if pending:
-        where, *brackets = (np.concatenate(x) for x in zip(*pending))
-        out["onset_deg"][where] = _refine_hurwitz(m, *brackets)
+        refine()
     out["linear_consistent"] = (
         (np.abs(out["onset_deg"] - crit["onset_deg"]) <= crit["onset_tolerance_deg"] + 1e-6)
         & (out["re_stable"] < 0)
