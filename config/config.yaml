@@ -94,7 +94,7 @@ ensemble:
   wing_rock_deg: stated
   amplitudes_deg: stated
   # linear classes per scan_ensemble job; evaluate_ensemble jobs for the nonlinear results
-  chunk_classes: 60000
+  chunk_classes: 240000
   member_chunks: 2
 
 # A JSBSim aircraft (target `jsbsim`, wingrock.jsbsim; see docs/jsbsim.md): a name of the jsbsim package's aircraft
