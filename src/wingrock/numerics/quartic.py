@@ -33,6 +33,21 @@ cache_per_machine(__file__)
 _JIT = {"cache": True, "error_model": "numpy", "nogil": True}
 
 
+#: The principal minors of order 3 (rows and columns) and the terms of Laplace's expansion of the determinant
+#: along rows 0 and 1 (the columns of the minor of rows 0, 1, of its complement in rows 2, 3, and the sign), in
+#: the order of :func:`wingrock.model.characteristic.coefficients`. The loops over them pass the indices as
+#: integers, not as literals, for which numba would compile a helper once per combination.
+_TRIPLES = ((0, 1, 2), (0, 1, 3), (0, 2, 3), (1, 2, 3))
+_LAPLACE = (
+    (0, 1, 2, 3, 1.0),
+    (0, 2, 1, 3, -1.0),
+    (0, 3, 1, 2, 1.0),
+    (1, 2, 0, 3, 1.0),
+    (1, 3, 0, 2, -1.0),
+    (2, 3, 0, 1, 1.0),
+)
+
+
 @numba.njit(**_JIT)
 def _minor3(m, i, j, k):
     """The principal minor of rows and columns i, j, k of the row-major 4x4 ``m``, as in
@@ -52,22 +67,22 @@ def _pair(m, r, c, d):
 
 @numba.njit(**_JIT)
 def _coefficients(m, out):
-    """a1..a4 of (H1) of the row-major 4x4 ``m`` into ``out`` (4,)."""
+    """a1..a4 of (H1) of the row-major 4x4 ``m`` into ``out`` (4,), the sums in the order of
+    :func:`wingrock.model.characteristic.coefficients` (a sign of a term is exact, so the same roundings)."""
     out[0] = -(m[0] + m[5] + m[10] + m[15])
     a2 = 0.0
     for i in range(4):
         for j in range(i + 1, 4):
             a2 = a2 + (m[5 * i] * m[5 * j] - m[4 * i + j] * m[4 * j + i])
     out[1] = a2
-    out[2] = -_minor3(m, 0, 1, 2) - _minor3(m, 0, 1, 3) - _minor3(m, 0, 2, 3) - _minor3(m, 1, 2, 3)
-    out[3] = (
-        _pair(m, 0, 0, 1) * _pair(m, 2, 2, 3)
-        - _pair(m, 0, 0, 2) * _pair(m, 2, 1, 3)
-        + _pair(m, 0, 0, 3) * _pair(m, 2, 1, 2)
-        + _pair(m, 0, 1, 2) * _pair(m, 2, 0, 3)
-        - _pair(m, 0, 1, 3) * _pair(m, 2, 0, 2)
-        + _pair(m, 0, 2, 3) * _pair(m, 2, 0, 1)
-    )
+    a3 = 0.0
+    for i, j, k in _TRIPLES:
+        a3 = a3 - _minor3(m, i, j, k)
+    out[2] = a3
+    a4 = 0.0
+    for c, d, e, f, sign in _LAPLACE:
+        a4 = a4 + sign * (_pair(m, 0, c, d) * _pair(m, 2, e, f))
+    out[3] = a4
 
 
 @numba.njit(**_JIT)
