@@ -157,6 +157,15 @@ def ensemble_section(path: Path, d: dict, root: Path) -> list[str]:
                 "linear filter",
                 (f"{_g(d.get('linear_classes_per_s'))} classes/s = {_g(d.get('linear_members_per_s'))} members/s"),
             ],
+            [
+                "linear filter, eigenvalue route (same classes)",
+                f"{_g(d.get('linear_eigenvalues_s'))} s against {_g(d.get('linear_s'))} s: "
+                f"{_g(d.get('linear_ratio'))}x",
+            ],
+            [
+                "numba kernels, " + ("compiled" if d.get("kernels_compiled") else "loaded from the cache"),
+                f"{_g(d.get('kernels_s'))} s: {_g(d.get('linear_ratio_with_kernels'))}x with the linear filter",
+            ],
             ["full evaluation", f"{_g(d.get('full_members_per_s'))} members/s"],
             ["whole ensemble, one core (estimate)", f"{_g(d.get('whole_ensemble_one_core_s'))} s"],
         ],
