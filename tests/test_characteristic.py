@@ -2,6 +2,7 @@
 and numpy, Orlando's formula, and the polynomial route's signs and onsets against the Dutch-roll eigenvalues on
 every test aircraft and on random classes of the ensemble of readings."""
 
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +12,7 @@ from wingrock.inputs import aircraft
 from wingrock.model import characteristic, parametric, regime
 from wingrock.model.regime import N_SCAN
 from wingrock.model.states import LATERAL_Y_INDEX
+from wingrock.numerics import quartic
 from wingrock.studies import ensemble
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -86,7 +88,8 @@ def test_ten_thousand_random_classes_have_the_eigenvalue_routes_onsets_and_class
     old = ensemble.scan_classes(ens, classes, crit, route="eigenvalues")
     for key in ("crossings", "linear_consistent"):
         np.testing.assert_array_equal(new[key], old[key])
-    # Re lambda_DR at the two angles: the same lateral blocks summed in another order, so equal to the rounding of
+    # Re lambda_DR at the two angles: the root of the characteristic polynomial of the same lateral blocks (their
+    # terms summed in another order) polished to the rounding of its coefficients, so equal to the rounding of
     # eigenvalues of size about 5 rad/s, on either side of zero alike
     for key in ("re_stable", "re_wing_rock"):
         np.testing.assert_allclose(new[key], old[key], rtol=0, atol=1e-12)
@@ -132,6 +135,10 @@ def test_newton_kept_in_the_bracket_finds_the_roots():
     got, last = characteristic.newton(f, lo, hi, f(lo, slice(None))[0], f(hi, slice(None))[0], 1e-12)
     np.testing.assert_allclose(got, roots, rtol=0, atol=1e-12)
     np.testing.assert_allclose(last[:, 0], roots, rtol=0, atol=1e-9)
+    # first guesses: one inside its bracket (taken), one outside and one missing (the regula-falsi point instead)
+    start = np.array([1.5, 5.0, np.nan])
+    got, _ = characteristic.newton(f, lo, hi, f(lo, slice(None))[0], f(hi, slice(None))[0], 1e-12, start=start)
+    np.testing.assert_allclose(got, roots, rtol=0, atol=1e-12)
 
 
 @pytest.fixture(scope="module")
@@ -188,7 +195,7 @@ def test_each_branch_of_the_onsets_refinement_alone_gives_the_eigenvalue_routes_
 
     monkeypatch.setattr(characteristic, "illinois", spy)
     n_onsets = int(np.isfinite(old["onset_deg"]).sum())
-    decides = characteristic.dutch_roll_sign
+    decides = quartic.dutch_roll_sign
 
     def every_other_point(a):
         sign = decides(a)
@@ -196,7 +203,7 @@ def test_each_branch_of_the_onsets_refinement_alone_gives_the_eigenvalue_routes_
         return sign
 
     with monkeypatch.context() as mp:
-        mp.setattr(characteristic, "dutch_roll_sign", every_other_point)
+        mp.setattr(quartic, "dutch_roll_sign", every_other_point)
         _same_scan(ensemble.scan_classes(ens, classes, crit), old)
     assert sum(asked) == n_onsets
     asked.clear()
@@ -233,9 +240,9 @@ def test_the_signs_are_the_eigenvalues_on_random_jacobians_where_the_polynomial_
     slow = np.where(np.isfinite(real), np.where(real >= 0, 1.0, -1.0), np.nan)
     assert (np.isnan(slow) != np.isnan(eig)).sum() > 5
     np.testing.assert_array_equal(ensemble._dutch_roll_signs(model, a, A, J[..., 4, 2], P)[0], slow)
-    decides = characteristic.dutch_roll_sign
+    decides = quartic.dutch_roll_sign
     half = rng.random(size=(2, 300)) < 0.5
-    monkeypatch.setattr(characteristic, "dutch_roll_sign", lambda c: np.where(half, 0.0, decides(c)))
+    monkeypatch.setattr(quartic, "dutch_roll_sign", lambda c: np.where(half, 0.0, decides(c)))
     sign, _, decided = ensemble._dutch_roll_signs(model, a, A, J[..., 4, 2])
     np.testing.assert_array_equal(decided, ~half | ~((w2 > 0) & (W2 > 0)))  # no Dutch roll: nothing to decide
     np.testing.assert_array_equal(sign, eig)
@@ -253,3 +260,140 @@ def test_the_slope_of_delta_3_is_its_central_difference():
     central = (ensemble._delta_3(model, P, x + h)[0] - ensemble._delta_3(model, P, x - h)[0]) / (2 * h)
     np.testing.assert_allclose(slope, central, rtol=1e-6)
     assert np.all(np.abs(slope) > 1e-3 * np.abs(d3).max() / 14)  # a slope that matters
+
+
+def test_the_compiled_signs_are_the_numpy_routes():
+    """quartic.dutch_roll_sign against characteristic.dutch_roll_sign (the same formulas in numpy) on random
+    blocks of every kind (one or two complex pairs, none, of sizes from 0.05 to 3) and on blocks with a pair
+    exactly on the imaginary axis, where neither may decide: the same sign, the same nan and the same 0 at every
+    point, in the shape of the coefficients' leading axes."""
+    rng = np.random.default_rng(7)
+    A = rng.normal(size=(2, 20_000, 4, 4)) * rng.uniform(0.05, 3, size=(2, 20_000, 1, 1))
+    w, s = rng.uniform(0.5, 5, size=(2, 200)), rng.uniform(0.1, 3, size=(2, 200))
+    A[:, :200] = 0.0
+    A[:, :200, 0, 1], A[:, :200, 1, 0] = w, -w  # +-i w
+    A[:, :200, 2, 2], A[:, :200, 3, 3], A[:, :200, 2, 3] = -s, -2 * s, s
+    Q = np.linalg.qr(rng.normal(size=(2, 200, 4, 4)))[0]
+    A[:, :200] = Q @ A[:, :200] @ np.swapaxes(Q, -1, -2)  # the same eigenvalues, every entry rounded
+    a = characteristic.coefficients(A)
+    got, want = quartic.dutch_roll_sign(a), characteristic.dutch_roll_sign(a)
+    assert got.shape == (2, 20_000)
+    np.testing.assert_array_equal(got, want)
+    assert np.all(got[:, :200] == 0)
+    outcomes = {v: int(np.sum(got == v)) for v in (-1.0, 1.0)} | {"nan": int(np.isnan(got).sum())}
+    assert min(outcomes.values()) > 1000, outcomes
+
+
+def _term_sums(A):
+    """The sum of the absolute values of the terms of each a_k of (H1) of blocks A (..., 4, 4), the scale of its
+    rounding: the principal permanents of order k of |A|, summed."""
+    B = np.abs(A)
+    out = np.zeros(A.shape[:-2] + (4,))
+    for k in range(1, 5):
+        for rows in itertools.combinations(range(4), k):
+            for columns in itertools.permutations(rows):
+                out[..., k - 1] += np.prod([B[..., i, j] for i, j in zip(rows, columns)], axis=0)
+    return out
+
+
+def test_the_compiled_coefficients_are_those_of_the_blocks_they_sum():
+    """quartic.class_coefficients on random tables: each point's entries are the base plus the class's table
+    rows at the varying positions, its coefficients characteristic.coefficients of that block (the same
+    formulas: equal to the rounding of the sum of the absolute values of the terms) and its flag Eq. 8's
+    omega1^2 > 0 and Omega^2 > 0 (parametric.eq8_frequencies_squared)."""
+    rng = np.random.default_rng(8)
+    n_angles, n_classes = 7, 500
+    varying = np.array([1, 4, 8, 9, 10, 11, 12, 14, 15, 16])  # a column, whole rows and dq'/dtheta
+    base = rng.normal(size=(n_angles, 17))  # the lateral block row-major, then dq'/dtheta
+    tables = rng.normal(size=(9, n_angles, len(varying)))
+    rows = np.stack([rng.integers(0, 4, n_classes), rng.integers(4, 6, n_classes), rng.integers(6, 9, n_classes)], -1)
+    alpha = np.radians(np.linspace(15, 40, n_angles))
+    model = parametric.ParametricModel.derive(aircraft.parse(PAPER), order=1)
+    gV = model.nominal[model.index["g"]] / model.nominal[model.index["V"]]
+    weights = np.stack([gV * np.cos(alpha), np.sin(alpha), np.cos(alpha)], axis=-1)
+    coef, flags = np.empty((n_classes, n_angles, 4)), np.empty((n_classes, n_angles), dtype=bool)
+    quartic.class_coefficients(base, tables.reshape(9, -1), rows, varying, 16, weights, coef, flags)
+    entries = np.repeat(base[None], n_classes, axis=0)
+    entries[..., varying] += tables[rows].sum(axis=1)
+    A = entries[..., :16].reshape(n_classes, n_angles, 4, 4)
+    np.testing.assert_array_less(np.abs(coef - characteristic.coefficients(A)), 1e-14 * _term_sums(A))
+    w2, W2 = parametric.eq8_frequencies_squared(alpha, model.nominal, model.index, A[..., 0], entries[..., 16])
+    np.testing.assert_array_equal(flags, (w2 > 0) & (W2 > 0))
+    assert 0.1 < flags.mean() < 0.9
+
+
+def test_the_coefficients_of_classes_are_those_of_their_jacobians(paper_ensemble):
+    """_Linear.coefficients (the entries summed from the per-id tables) against characteristic.coefficients of
+    the blocks of _Linear.lateral (the same sums: to the rounding of the sum of the absolute values of the terms
+    of each coefficient) and of the eigenvalue route's blocks (_Linear.jacobian: the linear terms summed at
+    once, in another order, so entries apart by their own rounding; ten times that); the flags of Eq. 8 are the
+    eigenvalue route's wherever omega1^2 and Omega^2 clear zero by more than rounding."""
+    ens, crit, classes, _ = paper_ensemble
+    m = ens.model
+    angles = np.radians(np.linspace(*m.validity, N_SCAN))
+    lin = ensemble._Linear(ens, angles)
+    picks = lin.rows(classes)
+    coef, dutch_roll = lin.coefficients(picks)
+    A, _ = lin.lateral(picks[:, None], np.arange(N_SCAN))
+    np.testing.assert_array_less(np.abs(coef - characteristic.coefficients(A)), 1e-14 * _term_sums(A))
+    J = lin.jacobian(ens.parameters(ens.class_choices(classes))[:, lin.terms])
+    A_eig = J[..., LATERAL_Y_INDEX, :][..., LATERAL_Y_INDEX]
+    # entries of up to 1e3 summed from dozens of terms: apart by a few rounding errors of the largest
+    np.testing.assert_allclose(A, A_eig, rtol=0, atol=1e-15 * np.abs(A_eig).max())
+    np.testing.assert_array_less(np.abs(coef - characteristic.coefficients(A_eig)), 1e-13 * _term_sums(A_eig))
+    w2, W2 = m.frequencies_squared(angles, m.nominal, J)
+    clear = (np.abs(w2) > 1e-12) & (np.abs(W2) > 1e-12)
+    np.testing.assert_array_equal(dutch_roll[clear], ((w2 > 0) & (W2 > 0))[clear])
+    assert clear.mean() > 0.99
+
+
+def test_the_compiled_dutch_roll_real_part_is_the_eigenvalues():
+    """quartic.dutch_roll_real against the Dutch-roll eigenvalue (the oscillatory one of largest imaginary part)
+    of random blocks: where it decides, nan exactly where the block has no complex pair and otherwise the real
+    part to 1e-12 of the eigenvalue's modulus (the root polished to the rounding of the coefficients), with the
+    sign quartic.dutch_roll_sign gives; a pair on the imaginary axis is left to the eigenvalues."""
+    rng = np.random.default_rng(9)
+    A = rng.normal(size=(40_000, 4, 4)) * rng.uniform(0.05, 3, size=(40_000, 1, 1))
+    A[:100] = np.diag([0.0, 0.0, -1.0, -3.0])
+    A[:100, 0, 1], A[:100, 1, 0] = 2.0, -2.0  # +-2i
+    a = characteristic.coefficients(A)
+    real, decided = quartic.dutch_roll_real(a)
+    lam = np.linalg.eigvals(A)
+    imag = np.where(lam.imag > 1e-9, lam.imag, -np.inf)
+    pair = np.take_along_axis(lam, np.argmax(imag, axis=1)[:, None], axis=1)[:, 0]
+    pair[~np.isfinite(imag.max(axis=1))] = np.nan
+    assert not decided[:100].any() and decided[100:].mean() > 0.999
+    real, pair = real[decided], pair[decided]
+    np.testing.assert_array_equal(np.isnan(real), np.isnan(pair))
+    assert 1000 < np.isnan(real).sum() < len(real) - 1000
+    np.testing.assert_array_less(np.abs(real - pair.real)[np.isfinite(real)], 1e-12 * np.abs(pair)[np.isfinite(real)])
+    sign = quartic.dutch_roll_sign(a)[decided]
+    np.testing.assert_array_equal(sign, np.where(np.isnan(real), np.nan, np.where(real >= 0, 1.0, -1.0)))
+
+
+def test_the_interpolated_starts_are_near_the_onsets(paper_ensemble):
+    """_interpolated_roots: the root of the cubic through Delta_3 at four scan points around each onset's bracket
+    lies in the bracket and within 1e-3 deg (a 250th of the scan step) of the onset at nineteen brackets in
+    twenty, at a tenth of the distance of the regula-falsi point for most; where Delta_3 is a cubic in alpha0, its
+    root, in the first and last brackets of the scan (their four points the scan's first or last) as in between."""
+    ens, crit, classes, old = paper_ensemble
+    grid = np.linspace(*ens.model.validity, N_SCAN)
+    lin = ensemble._Linear(ens, np.radians(grid))
+    rows = np.flatnonzero(np.isfinite(old["onset_deg"]))
+    coef, _ = lin.coefficients(lin.rows(classes[rows]))
+    first = np.searchsorted(grid, old["onset_deg"][rows]) - 1
+    start = ensemble._interpolated_roots(grid, coef, first)
+    inside = np.isfinite(start)
+    assert np.all((start[inside] > grid[first[inside]]) & (start[inside] < grid[first[inside] + 1]))
+    assert np.mean(np.abs(start - old["onset_deg"][rows]) < 1e-3) > 0.95
+    d3 = characteristic.hurwitz(coef)[0][np.arange(len(rows))[:, None], first[:, None] + [0, 1]]
+    falsi = grid[first + 1] - d3[:, 1] * (grid[first + 1] - grid[first]) / (d3[:, 1] - d3[:, 0])
+    closer = np.abs(start - old["onset_deg"][rows]) < 0.1 * np.abs(falsi - old["onset_deg"][rows])
+    assert closer.mean() > 0.8
+    # Delta_3 = -a4 where a1 = 1 and a3 = 0: a cubic with one real root r
+    roots = np.array([grid[0] + 0.1, grid[40] + 0.2, grid[-1] - 0.05])
+    cubic = (grid[None, :] - roots[:, None]) * ((grid[None, :] - 30) ** 2 + 1)
+    coef = np.zeros((3, N_SCAN, 4))
+    coef[..., 0], coef[..., 3] = 1.0, -cubic
+    got = ensemble._interpolated_roots(grid, coef, np.array([0, 40, N_SCAN - 2]))
+    np.testing.assert_allclose(got, roots, rtol=0, atol=1e-12)

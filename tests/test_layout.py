@@ -126,7 +126,7 @@ def test_the_rules_list_nested_modules_by_relative_path():
     assert {os.path.relpath(PACKAGE / m) for m in ("theory/higher_order.py", "reduction/normal_form.py")} <= set(files)
     assert pipeline.source_files("outputs.figures") == sorted(
         os.path.relpath(PACKAGE / p)
-        for p in ("outputs/figures.py", "files.py", "paper/pitchfork.py", "reduction/orders.py")
+        for p in ("outputs/figures.py", "files.py", "paper/analytic.py", "paper/pitchfork.py", "reduction/orders.py")
     )
     with pytest.raises(ValueError, match="no module wingrock.figures"):
         pipeline.source_files("figures")
