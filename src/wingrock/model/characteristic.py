@@ -42,6 +42,8 @@ satisfy (H4), by the eigenvalues elsewhere (:func:`illinois`).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 __all__ = [
@@ -56,6 +58,8 @@ __all__ = [
     "newton",
 ]
 
+#: Brackets up to which :func:`newton` refines one at a time in Python numbers (its array steps cost more for few).
+_ONE_BY_ONE = 4
 #: Relative margin (to the sum of the absolute values of its terms) by which the discriminant and Delta_3 must
 #: clear zero for the polynomial to decide a sign; nearer zero the eigenvalues decide.
 CERTAIN_RTOL = 1e-8
@@ -63,37 +67,55 @@ _PAIRS = ((0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3))
 
 
 def coefficients(A) -> np.ndarray:
-    """a1..a4 of (H1) for a (..., 4, 4) array: shape (..., 4), the principal-minor sums with their signs."""
-    rows = np.moveaxis(np.asarray(A), (-2, -1), (0, 1))
-    m = [[rows[i, j] for j in range(4)] for i in range(4)]
-    a1 = -(m[0][0] + m[1][1] + m[2][2] + m[3][3])
-    a2 = sum(m[i][i] * m[j][j] - m[i][j] * m[j][i] for i, j in _PAIRS)
-    a3 = 0
-    for i, j, k in ((0, 1, 2), (0, 1, 3), (0, 2, 3), (1, 2, 3)):
-        a3 = a3 - (
-            m[i][i] * (m[j][j] * m[k][k] - m[j][k] * m[k][j])
-            - m[i][j] * (m[j][i] * m[k][k] - m[j][k] * m[k][i])
-            + m[i][k] * (m[j][i] * m[k][j] - m[j][j] * m[k][i])
-        )
-    # det by Laplace's expansion along rows 0 and 1: the 2x2 minors of rows (0, 1) times their complements
-    top = {(c, d): m[0][c] * m[1][d] - m[0][d] * m[1][c] for c, d in _PAIRS}
-    bottom = {(c, d): m[2][c] * m[3][d] - m[2][d] * m[3][c] for c, d in _PAIRS}
-    a4 = (
-        top[0, 1] * bottom[2, 3]
-        - top[0, 2] * bottom[1, 3]
-        + top[0, 3] * bottom[1, 2]
-        + top[1, 2] * bottom[0, 3]
-        - top[1, 3] * bottom[0, 2]
-        + top[2, 3] * bottom[0, 1]
+    """a1..a4 of (H1) for a (..., 4, 4) array: shape (..., 4), the principal-minor sums with their signs. One matrix
+    (4, 4) is done in the Python numbers of its entries (the same operations in the same order, without the cost
+    of an array operation per term)."""
+    A = np.asarray(A)
+    if A.ndim == 2:
+        return np.array(_principal_minor_sums(A.tolist()), dtype=A.dtype if A.dtype == object else None)
+    rows = np.moveaxis(A, (-2, -1), (0, 1))
+    a = _principal_minor_sums([[rows[i, j] for j in range(4)] for i in range(4)])
+    return np.stack(np.broadcast_arrays(*a), axis=-1)
+
+
+def _principal_minor_sums(m) -> tuple:
+    """(a1, a2, a3, a4) of (H1) from the entries m[i][j] of A (numbers or arrays of them), written out: the 2x2
+    principal minors, the 3x3 ones by their first rows, det A by Laplace's expansion along rows 0 and 1 (the 2x2
+    minors of rows (0, 1) times their complements)."""
+    (m00, m01, m02, m03), (m10, m11, m12, m13), (m20, m21, m22, m23), (m30, m31, m32, m33) = m
+    a1 = -(m00 + m11 + m22 + m33)
+    a2 = (
+        (m00 * m11 - m01 * m10)
+        + (m00 * m22 - m02 * m20)
+        + (m00 * m33 - m03 * m30)
+        + (m11 * m22 - m12 * m21)
+        + (m11 * m33 - m13 * m31)
+        + (m22 * m33 - m23 * m32)
     )
-    return np.stack(np.broadcast_arrays(a1, a2, a3, a4), axis=-1)
+    a3 = (
+        -(m00 * (m11 * m22 - m12 * m21) - m01 * (m10 * m22 - m12 * m20) + m02 * (m10 * m21 - m11 * m20))
+        - (m00 * (m11 * m33 - m13 * m31) - m01 * (m10 * m33 - m13 * m30) + m03 * (m10 * m31 - m11 * m30))
+        - (m00 * (m22 * m33 - m23 * m32) - m02 * (m20 * m33 - m23 * m30) + m03 * (m20 * m32 - m22 * m30))
+        - (m11 * (m22 * m33 - m23 * m32) - m12 * (m21 * m33 - m23 * m31) + m13 * (m21 * m32 - m22 * m31))
+    )
+    a4 = (
+        (m00 * m11 - m01 * m10) * (m22 * m33 - m23 * m32)
+        - (m00 * m12 - m02 * m10) * (m21 * m33 - m23 * m31)
+        + (m00 * m13 - m03 * m10) * (m21 * m32 - m22 * m31)
+        + (m01 * m12 - m02 * m11) * (m20 * m33 - m23 * m30)
+        - (m01 * m13 - m03 * m11) * (m20 * m32 - m22 * m30)
+        + (m02 * m13 - m03 * m12) * (m20 * m31 - m21 * m30)
+    )
+    return a1, a2, a3, a4
 
 
 def hurwitz(a) -> tuple[np.ndarray, np.ndarray]:
-    """(Delta_3 of (H2), the sum of the absolute values of its three terms) for coefficients (..., 4)."""
-    a1, a2, a3, a4 = np.moveaxis(np.asarray(a), -1, 0)
+    """(Delta_3 of (H2), the sum of the absolute values of its three terms) for coefficients (..., 4); for one set
+    (4,), two numbers, in the Python numbers of the coefficients."""
+    a = np.asarray(a)
+    a1, a2, a3, a4 = a.tolist() if a.ndim == 1 else np.moveaxis(a, -1, 0)
     terms = (a1 * a2 * a3, a1 * a1 * a4, a3 * a3)
-    return terms[0] - terms[1] - terms[2], np.abs(terms[0]) + np.abs(terms[1]) + terms[2]
+    return terms[0] - terms[1] - terms[2], abs(terms[0]) + abs(terms[1]) + terms[2]
 
 
 def resolvent_root(a) -> np.ndarray:
@@ -220,8 +242,14 @@ def crossing_is_dutch_roll(a) -> np.ndarray:
     """Whether a root of Delta_3 with coefficients ``a`` (..., 4) is the Dutch roll on the imaginary axis (H4):
     the pair there is complex, omega^2 = a3 / a1 > 0, and the other factor s^2 + a1 s + a4 / omega^2 has real
     roots or an imaginary part below omega, a4 / omega^2 - a1^2 / 4 < omega^2. (The other two modes are stable
-    where, besides, a1 > 0 and a4 > 0: there Delta_3 changes sign from + to - as Re lambda_DR from - to +.)"""
-    a1, a2, a3, a4 = np.moveaxis(np.asarray(a), -1, 0)
+    where, besides, a1 > 0 and a4 > 0: there Delta_3 changes sign from + to - as Re lambda_DR from - to +.) For one
+    set (4,), a bool."""
+    a = np.asarray(a)
+    if a.ndim == 1:  # one set: Python numbers
+        a1, a2, a3, a4 = a.tolist()
+        w2 = a3 / a1 if a1 != 0 else math.copysign(math.inf, a3) if a3 != 0 else math.nan
+        return bool(w2 > 0 and a4 / w2 - a1 * a1 / 4 < w2)
+    a1, a2, a3, a4 = np.moveaxis(a, -1, 0)
     with np.errstate(divide="ignore", invalid="ignore"):
         w2 = a3 / a1
         return (w2 > 0) & (a4 / w2 - a1 * a1 / 4 < w2)
@@ -262,7 +290,14 @@ def newton(f, lo, hi, f_lo, f_hi, xtol: float, iterations: int = 100) -> tuple[n
     in the bracket, from its regula-falsi point, each bracket until its step is below ``xtol``; a step that would
     leave the bracket (or a zero or non-finite slope) bisects it instead. ``f(x, rows)`` gives (the values, their
     slopes, whatever else the caller keeps of the last evaluation) at ``x`` for the brackets ``rows``.
-    Returns (the roots, the rows' last extras stacked in row order)."""
+    Returns (the roots, the rows' last extras stacked in row order). Up to :data:`_ONE_BY_ONE` brackets take the
+    same steps one bracket at a time in Python numbers (``f`` asked for one row at a time)."""
+    if len(np.atleast_1d(lo)) <= _ONE_BY_ONE:
+        found = [
+            _newton_one(f, k, float(a), float(b), float(fa), float(fb), xtol, iterations)
+            for k, (a, b, fa, fb) in enumerate(zip(*(np.atleast_1d(v).tolist() for v in (lo, hi, f_lo, f_hi))))
+        ]
+        return np.array([x for x, _ in found]), (np.array([e for _, e in found]) if found else None)
     a, b = np.array(lo, dtype=float), np.array(hi, dtype=float)
     fa = np.array(f_lo, dtype=float)
     x = b - np.asarray(f_hi) * (b - a) / (np.asarray(f_hi) - fa)
@@ -287,4 +322,33 @@ def newton(f, lo, hi, f_lo, f_hi, xtol: float, iterations: int = 100) -> tuple[n
         new = np.where(inside | converged, new, (a[i] + b[i]) / 2)
         x[i] = np.where(fx == 0, x[i], new)
         active = i[~converged]
+    return x, extra
+
+
+def _sign(x: float) -> float:
+    """np.sign of one number."""
+    return 0.0 if x == 0 else 1.0 if x > 0 else -1.0 if x < 0 else math.nan
+
+
+def _newton_one(f, row: int, a: float, b: float, fa: float, fb: float, xtol: float, iterations: int):
+    """:func:`newton` of the one bracket ``row``, the same steps in Python numbers: (the root, its last extra)."""
+    step = fb - fa
+    x = b - fb * (b - a) / step if step != 0 else math.nan
+    x = x if math.isfinite(x) and min(a, b) < x < max(a, b) else (a + b) / 2
+    extra = None
+    rows = np.array([row])
+    for _ in range(iterations):
+        values, slopes, more = f(np.array([x]), rows)
+        fx, slope, extra = float(values[0]), float(slopes[0]), more[0]
+        if _sign(fx) == _sign(fa):
+            a, fa = x, fx
+        else:
+            b = x
+        new = x - fx / slope if slope != 0 else math.nan
+        converged = abs(new - x) < xtol or fx == 0
+        if not (converged or (math.isfinite(new) and min(a, b) < new < max(a, b))):
+            new = (a + b) / 2
+        x = x if fx == 0 else new
+        if converged:
+            break
     return x, extra

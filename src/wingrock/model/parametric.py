@@ -32,11 +32,13 @@ and, for p1 at the Hopf point and the amplitude at a fixed alpha0, the tangent o
 from __future__ import annotations
 
 import math
+import operator
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from wingrock.inputs.aircraft import MODEL_SCALARS, Aircraft
+from wingrock.model import characteristic
 from wingrock.model.states import LATERAL_Y_INDEX, Y_NAMES
 from wingrock.paper.regime import N_SCAN
 from wingrock.reduction import normal_form
@@ -62,7 +64,11 @@ ORDER = 5
 ONSET_XTOL_DEG = 1e-10
 #: Relative complex step of the derivatives (no subtraction, so any small step is exact to rounding).
 COMPLEX_STEP = 1e-30
+#: Families (:meth:`ParametricModel.family`) a model keeps, the most recent ones.
+_FAMILIES_KEPT = 4
 _BETA, _PHI, _THETA = (Y_NAMES.index(n) for n in ("beta", "phi", "theta"))
+#: The lateral block of a Jacobian (6, 6).
+_LATERAL = np.ix_(LATERAL_Y_INDEX, LATERAL_Y_INDEX)
 #: The monomials of omega x I omega in the rows of (L, M, N).
 _GYRO = ((0, "pq"), (0, "qr"), (1, "pr"), (1, "rr"), (1, "pp"), (2, "pq"), (2, "qr"))
 
@@ -167,6 +173,12 @@ class ParametricModel:
         self.exponents = self._all_monomials[self._keep]
         self._linear = np.array([where[tuple(int(i == j) for i in range(6))] for j in range(6)])
         self._layouts = {}
+        self._linear_rows = np.searchsorted(self._keep, self._linear)  # the linear monomials in exponents
+        self._families = {}
+        self._family_layouts = {}
+        self._varying = None
+        # the monomials of each order (indices into exponents) and the linear ones among them
+        self._orders = {k: np.flatnonzero(self.exponents.sum(axis=1) <= k) for k in range(1, self.order + 1)}
 
     @classmethod
     def derive(cls, ac: Aircraft, order: int = ORDER) -> ParametricModel:
@@ -263,6 +275,55 @@ class ParametricModel:
             self._layouts[key] = (rows, take, scatter, gyro, sideslip, self._kinematics[rows])
         return self._layouts[key]
 
+    def _family_layout(self, key) -> _FamilyLayout:
+        """The :class:`_FamilyLayout` of the monomials ``key`` (a tuple of indices into :attr:`exponents`, None:
+        all), made once."""
+        found = self._family_layouts.get(key)
+        if found is None:
+            rows, take, _, gyro, sideslip, kinematics = self._layout(None if key is None else list(key))
+            position = np.full(len(self._all_monomials), -1)
+            position[rows] = np.arange(len(rows))
+            varying = self._varying_entries()[take]
+            template = np.zeros((len(rows), 6))
+            template[:, 1:3] = kinematics
+            found = self._family_layouts[key] = _FamilyLayout(
+                _items(take),
+                _items(take[varying]),
+                _items(take[~varying]),
+                np.flatnonzero(varying),
+                np.flatnonzero(~varying),
+                self._entry_term[take],
+                self._term_moment[self._entry_term[take]],
+                position[self._entry_mon[take]],
+                tuple((int(moment), int(row), mon) for moment, row, mon in gyro),
+                template,
+                tuple((mon, int(row)) for row, mon in sideslip),
+            )
+        return found
+
+    def family(self, P=None) -> Family:
+        """The one-parameter family of the variant ``P`` (default: nominal), a vector of the numbers (real or
+        complex): :class:`Family`. The last few are kept, so that the onsets and the reductions of one variant
+        share the work that depends on its numbers alone."""
+        P = self.nominal if P is None else np.asarray(P)
+        if P.ndim != 1:
+            raise ValueError(f"one vector of the {len(self.names)} numbers, not an array of shape {P.shape}")
+        key = (P.dtype.str, P.tobytes())
+        found = self._families.get(key)
+        if found is None:
+            if len(self._families) >= _FAMILIES_KEPT:
+                del self._families[next(iter(self._families))]
+            found = self._families[key] = Family(self, P)
+        return found
+
+    def _varying_entries(self) -> np.ndarray:
+        """Whether each value of the generated entries depends on alpha0 (the others are numbers of the
+        variant alone): read off once from the entries at two angles."""
+        if self._varying is None:
+            values = self._entries(np.array([0.25, 0.5]), 0.5, 0.25, 0.125)
+            self._varying = np.array([np.ndim(v) > 0 for v in values])
+        return self._varying
+
     def coefficients(self, alpha0_rad, P=None, *, monomials=None) -> np.ndarray:
         """Taylor coefficients of the full model, shape (..., monomials, 6): row m, column i is the
         coefficient of monomial ``exponents[m]`` in dy_i/dt, for alpha0 (rad) and numbers ``P`` (default:
@@ -338,6 +399,9 @@ class ParametricModel:
         :func:`wingrock.model.linear.dutch_roll`), nan where the lateral block has no oscillatory pair (``J``: the
         Jacobian, computed when not given)."""
         J = self.jacobian(alpha0_rad, P) if J is None else J
+        if np.ndim(J) == 2:  # one matrix: its four eigenvalues chosen among in Python
+            upper = [lam for lam in np.linalg.eigvals(J[_LATERAL]).tolist() if lam.imag > 1e-9]
+            return np.complex128(max(upper, key=lambda lam: lam.imag) if upper else complex(np.nan, 0.0))
         lam = np.linalg.eigvals(J[..., LATERAL_Y_INDEX, :][..., :, LATERAL_Y_INDEX])
         imag = np.where(lam.imag > 1e-9, lam.imag, -np.inf)
         best = np.argmax(imag, axis=-1)
@@ -390,46 +454,232 @@ class ParametricModel:
         return complex(lam[i]), dlam[:-1], complex(dlam[-1])
 
 
+def _items(indices):
+    """A function giving the tuple of the items ``indices`` of a sequence (also for one or no index)."""
+    indices = [int(i) for i in indices]
+    if len(indices) == 1:
+        return lambda seq, i=indices[0]: (seq[i],)
+    return operator.itemgetter(*indices) if indices else lambda seq: ()
+
+
+@dataclass(frozen=True, eq=False)
+class _FamilyLayout:
+    """What :class:`Family` needs of a set of monomials besides the numbers, made once per model (from
+    :meth:`ParametricModel._layout`): the generated entries it takes, which of them vary with alpha0 (the others
+    are numbers of the variant alone), the moment (L, M, N) and monomial row of each, the gyroscopic terms, the
+    template of the coefficients (rows, 6) with the kinematic rows filled in, and where the sideslip rates go."""
+
+    taken: object  # values of the entries -> the tuple of the taken ones
+    taken_varying: object
+    taken_fixed: object
+    varying: np.ndarray  # positions among the taken of those that vary with alpha0
+    fixed: np.ndarray
+    term: np.ndarray  # the term (index into the terms) of each taken entry
+    moment: np.ndarray  # 0, 1, 2 for L, M, N
+    row: np.ndarray  # the monomial row of each taken entry
+    gyro: tuple  # (moment, row, monomial name) of omega x I omega
+    template: np.ndarray  # (rows, 6)
+    sideslip: tuple  # (monomial name, row) of the sideslip rates of Eq. 7
+
+
+class Family:
+    """The one-parameter family y' = f(y; alpha0) of one variant: :class:`ParametricModel`'s Taylor polynomial with
+    the numbers ``P`` fixed, a function of alpha0 alone (made by :meth:`ParametricModel.family`).
+
+    What depends on the numbers alone is computed once: qbar S b C_k (qbar S c C_k) of every expansion entry with
+    the inverse of the inertia matrix folded in (closed form, the xz block's determinant Ixx Izz - Ixz^2), the
+    gyroscopic part of the Euler equations, b/2V, c/2V and g/V. The coefficients at one or a few angles then cost
+    the generated entries and one matrix product; that is what the root finding of the onsets and the reductions
+    of one variant ask for. The same sums as :meth:`ParametricModel.coefficients` in another order: equal to
+    rounding. Complex numbers or angles give complex coefficients (complex-step derivatives)."""
+
+    def __init__(self, model: ParametricModel, P):
+        self.model = model
+        self.P = np.array(P)
+        v = model._values(self.P)
+        V = v["V"]
+        self.b2V, self.c2V, self.gV = v["b"] / (2 * V), v["c"] / (2 * V), v["g"] / V
+        qS = 0.5 * v["rho"] * V**2 * v["S"]
+        self._coef = self.P[model._term_param] * np.array([qS * v["b"], qS * v["c"], qS * v["b"]])[model._term_moment]
+        Ixx, Iyy, Izz, Ixz = v["Ixx"], v["Iyy"], v["Izz"], v["Ixz"]
+        det = Ixx * Izz - Ixz * Ixz
+        zero = 0 * Ixx
+        # I^-1 for I = [[Ixx, 0, -Ixz], [0, Iyy, 0], [-Ixz, 0, Izz]], and the terms of omega x I omega by moment
+        self._inverse_inertia = np.array(
+            [[Izz / det, zero, Ixz / det], [zero, 1 / Iyy, zero], [Ixz / det, zero, Ixx / det]]
+        )
+        self._gyro = {
+            "pq0": -Ixz,
+            "qr0": Izz - Iyy,
+            "pr1": Ixx - Izz,
+            "rr1": -Ixz,
+            "pp1": Ixz,
+            "pq2": Iyy - Ixx,
+            "qr2": Ixz,
+        }
+        self._weights = {}
+
+    def _weighted(self, monomials):
+        """(the layout, the rates' weights (entries taken, 3 rows), their constant part (3 rows)) of a set of
+        monomials (indices into :attr:`ParametricModel.exponents`, None: all), made once per family: the rates
+        p', q', r' of row r are sum_e value_e qbar S C_e I^-1[:, moment_e] over the entries e of row r, minus
+        I^-1 (omega x I omega)."""
+        key = None if monomials is None else tuple(np.atleast_1d(monomials).tolist())
+        found = self._weights.get(key)
+        if found is None:
+            layout = self.model._family_layout(key)
+            R = len(layout.template)
+            weights = np.zeros((len(layout.term), 3, R), dtype=np.result_type(self._coef, self._inverse_inertia))
+            weights[np.arange(len(layout.term)), :, layout.row] = (
+                self._coef[layout.term, None] * self._inverse_inertia.T[layout.moment]
+            )
+            G = np.zeros((3, R), dtype=weights.dtype)
+            for moment, row, mon in layout.gyro:
+                G[moment, row] = self._gyro[f"{mon}{moment}"]
+            found = self._weights[key] = (
+                layout,
+                weights.reshape(len(layout.term), 3 * R),
+                -(self._inverse_inertia @ G).ravel(),
+            )
+        return found
+
+    def coefficients(self, alpha0_rad, monomials=None) -> np.ndarray:
+        """:meth:`ParametricModel.coefficients` of this variant at alpha0 (rad; a scalar or 1-D array): shape
+        ([angles,] monomials, 6)."""
+        layout, weights, constant = self._weighted(monomials)
+        a = np.asarray(alpha0_rad)
+        dtype = np.result_type(a, weights)
+        values = self.model._entries(a, self.b2V, self.c2V, self.gV)
+        if a.ndim == 0:
+            out = layout.template.astype(dtype)
+            out[:, 3:] = (np.array(layout.taken(values), dtype=dtype) @ weights + constant).reshape(3, -1).T
+        else:
+            V = np.empty((len(a), len(weights)), dtype=dtype)
+            V[:, layout.varying] = np.array(layout.taken_varying(values)).T
+            V[:, layout.fixed] = np.array(layout.taken_fixed(values), dtype=dtype)
+            out = np.repeat(layout.template.astype(dtype)[None], len(a), axis=0)
+            out[..., 3:] = np.swapaxes((V @ weights + constant).reshape(len(a), 3, -1), -1, -2)
+        s, c = np.sin(a), np.cos(a)
+        rates = {"p": s, "r": -c, "phi": self.gV * c}  # Eq. 7
+        for mon, row in layout.sideslip:
+            out[..., row, 0] = rates[mon]
+        return out
+
+    def jacobian(self, alpha0_rad) -> np.ndarray:
+        """Df(0) at alpha0 (rad; a scalar or 1-D array), shape ([angles,] 6, 6): :meth:`ParametricModel.jacobian`
+        of this variant."""
+        return np.swapaxes(self.coefficients(alpha0_rad, self.model._linear_rows), -1, -2)
+
+
 @dataclass
 class Onsets:
     """The linear scan of one variant and its Dutch-roll crossings (deg); ``dutch_roll_real`` is nan where the
-    lateral block has no oscillatory pair or Eq. 8 has omega1^2 <= 0 or Omega^2 <= 0."""
+    lateral block has no oscillatory pair or Eq. 8 has omega1^2 <= 0 or Omega^2 <= 0. ``mu_per_deg``: d mu / d
+    alpha0 (1/s per deg, mu = 2 Re lambda_DR) at each crossing where the refinement gave it, None elsewhere (and an
+    empty list where none was computed)."""
 
     grid_deg: np.ndarray
     dutch_roll_real: np.ndarray
     crossings: list[dict] = field(default_factory=list)
+    mu_per_deg: list[float | None] = field(default_factory=list, repr=False)
 
 
 def onsets(model: ParametricModel, P=None, n_scan: int = N_SCAN) -> Onsets | list[Onsets]:
-    """Every sign change of Re(lambda_DR) in the validity range: a scan of ``n_scan`` points brackets it
-    and brentq refines it to :data:`ONSET_XTOL_DEG` (the scan of :func:`wingrock.model.linear.crossings`). For a 2-D
-    ``P`` (variants, numbers) the scans of all variants are one array computation, and a list is returned."""
+    """Every sign change of Re(lambda_DR) in the validity range, bracketed by a scan of ``n_scan`` points (the scan
+    of :func:`wingrock.model.linear.crossings`) and refined to :data:`ONSET_XTOL_DEG` by :func:`_refine`: as the
+    root of the Hurwitz determinant Delta_3 where the characteristic polynomial decides, by brentq on Re lambda_DR
+    elsewhere. For a 2-D ``P`` (variants, numbers) one scan per row, and a list is returned."""
+    P = model.nominal if P is None else np.asarray(P, dtype=float)
+    if P.ndim == 2:
+        return [onsets(model, row, n_scan) for row in P]
+    family = model.family(P)
+    grid = np.linspace(*model.validity, n_scan)
+    J = family.jacobian(np.radians(grid))
+    values = model.dutch_roll_real(np.radians(grid), P, J)
+    fa, fb = values[:-1], values[1:]
+    brackets = np.flatnonzero(np.isfinite(fa) & np.isfinite(fb) & (((fa < 0) & (fb >= 0)) | ((fa >= 0) & (fb < 0))))
+    roots, slopes = _refine(family, grid, J, brackets)
+    found = [
+        {"alpha0_deg": float(root), "direction": "up" if values[i] < 0 else "down"} for i, root in zip(brackets, roots)
+    ]
+    return Onsets(grid, values, found, slopes)
+
+
+def _refine(family: Family, grid, J, brackets) -> tuple[np.ndarray, list[float | None]]:
+    """The roots of Re lambda_DR in the scan's brackets [grid[i], grid[i + 1]] for i in ``brackets`` (``J``: the
+    Jacobians on the grid), and d mu / d alpha0 at those refined by the polynomial.
+
+    The rules of :mod:`wingrock.model.characteristic`: where Delta_3 (H2) of the lateral block changes sign between
+    the two ends, each clearing zero by :data:`~wingrock.model.characteristic.CERTAIN_RTOL`, the root is that of
+    Delta_3 by :func:`~wingrock.model.characteristic.newton` (its slope by a complex step in alpha0), kept where a
+    pair on the imaginary axis is the Dutch roll there (H4, :func:`~wingrock.model.characteristic.crossing_is_dutch_roll`):
+    there Re lambda_DR = 0. Every other bracket (another factor of Delta_3 changing sign as well, the Dutch roll
+    jumping from one complex pair to the other, an end within rounding of zero) is refined by brentq on Re
+    lambda_DR of the eigenvalues (the route of :func:`wingrock.model.linear.crossings`). d mu / d alpha0 comes
+    from the last Newton step's polynomial (:func:`_mu_per_deg`)."""
     from scipy.optimize import brentq
 
-    P = model.nominal if P is None else np.asarray(P, dtype=float)
-    grid = np.linspace(*model.validity, n_scan)
-    a = np.radians(grid) if P.ndim == 1 else np.radians(grid)[None, :]
-    Pg = P if P.ndim == 1 else P[:, None, :]
-    real = model.dutch_roll_real(a, Pg)
+    roots, slopes = np.full(len(brackets), np.nan), [None] * len(brackets)
+    if not len(brackets):
+        return roots, slopes
+    ends = [characteristic.coefficients(J[i][_LATERAL]) for i in (*brackets, *(brackets + 1))]
+    d3, scale = np.array([characteristic.hurwitz(a) for a in ends]).T
+    clear = np.abs(d3) > characteristic.CERTAIN_RTOL * scale
+    lo, hi = d3[: len(brackets)], d3[len(brackets) :]
+    usable = np.flatnonzero(clear[: len(brackets)] & clear[len(brackets) :] & (np.sign(lo) != np.sign(hi)))
+    if len(usable):
+        root, at_root = characteristic.newton(
+            lambda x, rows: _delta_3(family, x),
+            grid[brackets[usable]],
+            grid[brackets[usable] + 1],
+            lo[usable],
+            hi[usable],
+            ONSET_XTOL_DEG,
+        )
+        good = np.array([characteristic.crossing_is_dutch_roll(a) for a in at_root.real], dtype=bool)
+        roots[usable[good]] = root[good]
+        for k in np.flatnonzero(good):
+            slopes[usable[k]] = _mu_per_deg(at_root[k], 1j * math.sqrt(at_root[k, 2].real / at_root[k, 0].real))
 
-    def refine(row, values):
-        def f(a_deg):
-            return float(model.dutch_roll(math.radians(a_deg), row).real)
+    def real(a_deg):
+        return float(family.model.dutch_roll(None, J=family.jacobian(math.radians(a_deg))).real)
 
-        found = []
-        for lo, hi, fa, fb in zip(grid, grid[1:], values, values[1:]):
-            if np.isfinite(fa) and np.isfinite(fb) and (fa < 0 <= fb or fa >= 0 > fb):
-                found.append(
-                    {
-                        "alpha0_deg": float(brentq(f, lo, hi, xtol=ONSET_XTOL_DEG, rtol=4 * np.finfo(float).eps)),
-                        "direction": "up" if fa < 0 else "down",
-                    }
-                )
-        return Onsets(grid, values, found)
+    for k in np.flatnonzero(np.isnan(roots)):
+        i = brackets[k]
+        roots[k] = brentq(real, grid[i], grid[i + 1], xtol=ONSET_XTOL_DEG, rtol=4 * np.finfo(float).eps)
+    return roots, slopes
 
-    if P.ndim == 1:
-        return refine(P, real)
-    return [refine(row, values) for row, values in zip(P, real)]
+
+def _delta_3(family: Family, alpha0_deg) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(Delta_3 (H2 of :mod:`wingrock.model.characteristic`), d Delta_3 / d alpha0 per degree, the coefficients
+    a1..a4 of (H1) with their complex-step parts) of the family's lateral block at the angles ``alpha0_deg``, one
+    angle at a time: the polynomial of one matrix is Python arithmetic."""
+    coef = [
+        characteristic.coefficients(family.jacobian(math.radians(x) + 1j * COMPLEX_STEP)[_LATERAL])
+        for x in alpha0_deg.tolist()
+    ]
+    d3 = np.array([characteristic.hurwitz(c)[0] for c in coef])
+    return d3.real, d3.imag / COMPLEX_STEP * (math.pi / 180), np.array(coef)
+
+
+def _mu_per_deg(coef, lam) -> float:
+    """d mu / d alpha0 (1/s per deg, mu = 2 Re lambda) of the root ``lam`` of (H1) whose coefficients (with their
+    complex steps in alpha0, rad) are ``coef``: by implicit differentiation of det(lambda I - A(alpha0)) = 0,
+
+        d lambda / d alpha0 = -(a1' lambda^3 + a2' lambda^2 + a3' lambda + a4') / (4 lambda^3 + 3 a1 lambda^2
+                              + 2 a2 lambda + a3),   a_k' = Im a_k(alpha0 + i h) / h."""
+    a1, a2, a3, a4 = (complex(c).real for c in coef)
+    d1, d2, d3, d4 = (complex(c).imag / COMPLEX_STEP for c in coef)
+    dlam = -(((d1 * lam + d2) * lam + d3) * lam + d4) / (((4 * lam + 3 * a1) * lam + 2 * a2) * lam + a3)
+    return 2 * dlam.real * (math.pi / 180)
+
+
+def _onset_mu_per_deg(family: Family, onset_deg: float) -> float:
+    """d mu / d alpha0 (1/s per deg) at the crossing ``onset_deg`` by :func:`_mu_per_deg`, the Dutch roll by the
+    eigenvalues."""
+    J = family.jacobian(math.radians(onset_deg) + 1j * COMPLEX_STEP)
+    lam = complex(family.model.dutch_roll(None, J=J.real))
+    return _mu_per_deg(characteristic.coefficients(J[_LATERAL]), lam)
 
 
 def reduction(model: ParametricModel, alpha0_deg: float, P=None, *, order: int = ORDER, tangent=None):
@@ -441,11 +691,11 @@ def reduction(model: ParametricModel, alpha0_deg: float, P=None, *, order: int =
     if order > model.order:
         raise ValueError(f"order {order} exceeds the model's {model.order}")
     P = model.nominal if P is None else np.asarray(P, dtype=float)
-    keep = np.flatnonzero(model.exponents.sum(axis=1) <= order)
-    coefficients = model.coefficients(math.radians(alpha0_deg), P, monomials=keep)
-    field_ = normal_form.PolynomialField(model.exponents[keep], coefficients)
-    linear = np.searchsorted(keep, np.searchsorted(model._keep, model._linear))
-    lam = model.dutch_roll(None, P, J=np.swapaxes(coefficients[linear], -1, -2))
+    keep = model._orders.get(order)
+    keep = np.flatnonzero(model.exponents.sum(axis=1) <= order) if keep is None else keep
+    coefficients = model.family(P).coefficients(math.radians(alpha0_deg))
+    field_ = normal_form.PolynomialField(model.exponents[keep], coefficients[keep])
+    lam = model.dutch_roll(None, P, J=coefficients[model._linear_rows].T)
     if not np.isfinite(lam):
         raise normal_form.ReductionError(f"no Dutch roll at {alpha0_deg:g} deg (no oscillatory lateral pair)")
     try:
@@ -511,9 +761,9 @@ def evaluate(
             refused = f"at the onset {onset:.4f} deg: {why}"
         else:
             p1 = nf.p1
-        h = 1e-6
-        below, above = model.dutch_roll(np.radians([onset - h, onset + h]), P).real
-        slope = float(2 * (above - below) / (2 * h))
+        first = next(i for i, c in enumerate(scan.crossings) if c["direction"] == "up")
+        slope = scan.mu_per_deg[first] if first < len(scan.mu_per_deg) else None
+        slope = _onset_mu_per_deg(model.family(P), onset) if slope is None else slope
     found = regime.classify(
         scan.grid_deg,
         scan.dutch_roll_real,

@@ -169,13 +169,16 @@ class _Basis:
     ``ia, ib, starts = products[d]``: ia and ib run over the pairs of columns whose degrees add up
     to d, sorted by the column k of the degree-d block they fall into, and starts[k] is the first
     pair of column k (a convolution of the blocks' coefficients as a segment sum: no BLAS call,
-    whose threads would cost more CPU than the small products need).
+    whose threads would cost more CPU than the small products need). ``homological[d]`` is (j, k,
+    the position of the resonant j - k = 1 or None, that of j = k or None) of the w_jk with j >= k
+    that Eq. 3 solves for at degree d, j descending.
     """
 
     mons: tuple
     index: dict
     start: tuple
     products: dict
+    homological: dict
 
     @property
     def size(self) -> int:
@@ -198,7 +201,14 @@ def _basis(order: int) -> _Basis:
         by_column = np.argsort(kc, kind="stable")
         starts = np.searchsorted(np.asarray(kc)[by_column], np.arange(d + 1))
         products[d] = (np.array(ia)[by_column], np.array(ib)[by_column], starts)
-    return _Basis(mons, {m: i for i, m in enumerate(mons)}, start, products)
+    homological = {}
+    for d in range(2, order + 1):
+        js = np.arange(d, (d + 1) // 2 - 1, -1)
+        ks = d - js
+        res = np.flatnonzero(js - ks == 1)
+        mid = np.flatnonzero(js == ks)
+        homological[d] = (js, ks, int(res[0]) if len(res) else None, int(mid[0]) if len(mid) else None)
+    return _Basis(mons, {m: i for i, m in enumerate(mons)}, start, products, homological)
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,7 +218,8 @@ class _Powers:
     Rows 0..n-1 are W itself; row n + r is W_factor[r] times row lower[r], the rows sorted by
     degree, ``active[d]`` of them of degree <= d. Term t of N is ``coefficients[terms[t]]`` times
     row ``term_rows[t]`` (the field's monomials of degree 2..order; higher ones vanish in the
-    truncation).
+    truncation). ``constant`` are the field's monomials of degree 0, ``linear`` (rows, states) its
+    linear ones and the state of each (:func:`_linear_terms`).
     """
 
     rows: int
@@ -217,6 +228,8 @@ class _Powers:
     active: tuple
     terms: np.ndarray
     term_rows: np.ndarray
+    constant: np.ndarray
+    linear: tuple
 
 
 def _powers(exponents, order: int) -> _Powers:
@@ -257,25 +270,40 @@ def _powers_cached(key: bytes, shape: tuple, order: int) -> _Powers:
         tuple(int(np.sum(degree <= d)) for d in range(order + 1)),
         np.asarray(terms, dtype=int),
         renumber(np.asarray(term_rows, dtype=int)) if terms else np.zeros(0, dtype=int),
+        np.flatnonzero(exponents.sum(axis=1) == 0),
+        _linear_terms(exponents),
     )
 
 
 def _critical_pair(A, omega_guess):
-    import scipy.linalg  # here: importing the engine (e.g. for the Snakefile's plans) loads no scipy
-
-    lam_all, vl, vr = scipy.linalg.eig(A, left=True, right=True)
-    upper = np.where(lam_all.imag > 1e-9 * max(1.0, np.abs(lam_all).max()))[0]
-    if len(upper) == 0:
+    """(lambda, its right eigenvector, its left eigenvector ell (ell A = lambda ell, ell q = 1 for the right one
+    as returned), the other eigenvalues) of the reduced pair of ``A``: the complex eigenvalue of largest real part,
+    or the one nearest i ``omega_guess``. The left eigenvector is the row of V^-1 that belongs to lambda, V the
+    matrix of right eigenvectors (one solve with V^T, not a second eigenproblem); the eigenvalues are chosen among
+    in Python (a handful of them)."""
+    lam_all, V = np.linalg.eig(A)
+    values = lam_all.tolist()
+    size = max(1.0, max(abs(v) for v in values))
+    upper = [k for k, v in enumerate(values) if v.imag > 1e-9 * size]
+    if not upper:
         raise ReductionError(
             f"no oscillatory eigenvalue pair (eigenvalues {np.round(lam_all, 6)}): a Hopf reduction needs one"
         )
     if omega_guess is None:
-        i = upper[np.argmax(lam_all[upper].real)]
+        i = max(upper, key=lambda k: values[k].real)
     else:
-        i = upper[np.argmin(np.abs(lam_all[upper] - 1j * omega_guess))]
+        i = min(upper, key=lambda k: abs(values[k] - 1j * omega_guess))
     lam = lam_all[i]
-    others = np.delete(lam_all, [i, int(np.argmin(np.abs(lam_all - np.conj(lam))))])
-    return lam, vr[:, i], vl[:, i], others
+    unit = np.zeros(len(values), dtype=complex)
+    unit[i] = 1.0
+    try:
+        ell = np.linalg.solve(V.T, unit)
+    except np.linalg.LinAlgError:
+        raise ReductionError(
+            f"the eigenvectors of {np.round(lam_all, 6)} are not independent (a defective eigenvalue)"
+        ) from None
+    pair = min(range(len(values)), key=lambda k: abs(values[k] - values[i].conjugate()))
+    return lam, V[:, i], ell, lam_all[[k for k in range(len(values)) if k not in (i, pair)]]
 
 
 def _check_spectrum(lam, others, order):
@@ -287,7 +315,7 @@ def _check_spectrum(lam, others, order):
             "the invariant manifold is not two-dimensional and attracting"
         )
     for k in range(1, order + 1):
-        for lam_m in others:
+        for lam_m in others.tolist():
             gap = abs(complex(lam_m.real, abs(lam_m.imag)) - 1j * k * omega)
             if gap < RESONANCE_TOLERANCE * omega:
                 raise ReductionError(
@@ -579,20 +607,20 @@ def _reduce(field: PolynomialField, order: int, index: int, omega_guess, dcoeffi
     basis = _basis(order)
     exponents = np.asarray(field.exponents)
     coefficients = np.asarray(field.coefficients, dtype=float)
-    degree = exponents.sum(axis=1)
-    if np.any(coefficients[degree == 0]):
+    powers = _powers(exponents, order)
+    if len(powers.constant) and np.any(coefficients[powers.constant]):
         raise ReductionError("the origin is not an equilibrium (constant terms in the vector field)")
-    A = field.jacobian()
-    lam, q, p, others = _critical_pair(A, omega_guess)
+    n = exponents.shape[1]
+    A = np.zeros((n, n))
+    np.add.at(A.T, powers.linear[1], coefficients[powers.linear[0]])  # A[:, state] += its column (Df(0))
+    lam, q, ell, others = _critical_pair(A, omega_guess)
     _check_spectrum(lam, others, order)
     if abs(q[index]) < 1e-12 * np.abs(q).max():
         raise ReductionError(f"state {index} does not take part in the mode {lam:.6g}")
-    q = q / np.linalg.norm(q)
-    q = q * abs(q[index]) / q[index]  # q_index real and positive
-    p = p / np.conj(np.vdot(p, q))  # <p, q> = 1
-    ell = np.conj(p)  # ell A = lambda ell, ell q = 1
-    n, K = len(q), basis.size
-    powers = _powers(exponents, order)
+    scale = abs(q[index]) / (np.linalg.norm(q) * q[index])
+    q = q * scale  # |q| = 1, q_index real and positive
+    ell = ell / scale  # ell A = lambda ell, ell q = 1 (<p, q> = 1 with p = conj(ell))
+    K = basis.size
     P = np.zeros((n + powers.rows, K), dtype=complex)
     W = P[:n]  # the first rows of P are W (a view)
     W[:, basis.index[1, 0]], W[:, basis.index[0, 1]] = q, np.conj(q)
@@ -610,14 +638,14 @@ def _reduce(field: PolynomialField, order: int, index: int, omega_guess, dcoeffi
                 f"dcoefficients must have the shape (m, {coefficients.shape[0]}, "
                 f"{coefficients.shape[1]}) (m parameters), not {dcoef.shape}"
             )
-        if np.any(dcoef[:, degree == 0]):
+        if np.any(dcoef[:, powers.constant]):
             raise ReductionError(
                 "the constant terms have non-zero derivatives: the equilibrium leaves "
                 "the origin, which the tangent of the reduction does not follow"
             )
         m = dcoef.shape[0]
         dA = np.zeros((m, n, n))
-        for r, col in zip(*_linear_terms(exponents)):
+        for r, col in zip(*powers.linear):
             dA[:, :, col] += dcoef[:, r, :]
         dlam, dq, dell = _eigen_tangent(A, lam, q, ell, index, dA)
         dP = np.zeros((m, n + powers.rows, K), dtype=complex)
@@ -655,32 +683,37 @@ def _reduce(field: PolynomialField, order: int, index: int, omega_guess, dcoeffi
                 dgr = dg[:, a_r, None, None]
                 drhs[:, :, r : r + e + 1] -= dpart[..., :-1] * jz * g[a_r] + wz * dgr
                 drhs[:, :, r + 1 : r + e + 2] -= dpart[..., 1:] * kzb * np.conj(g[a_r]) + wzb * np.conj(dgr)
-        for j in range(d, (d + 1) // 2 - 1, -1):
-            k = d - j
-            a = lo + k
-            M = (j * lam + k * np.conj(lam)) * eye - A
-            if j - k == 1:
-                bordered = np.block([[M, q[:, None]], [ell[None, :], np.zeros((1, 1))]])
-                sol = np.linalg.solve(bordered, np.append(rhs[:, k], 0))
-                W[:, a], g[a] = sol[:n], sol[n]
-            else:
-                sol = np.linalg.solve(M, rhs[:, k])
-                W[:, a] = sol
-            if tangent:
+        # Eq. 3 for every w_jk of degree d (j >= k) at once: the systems M w = rhs, M = (j lambda + k conj(lambda))
+        # I - A, bordered by (q, ell) for the resonant j - k = 1 (g_jk its last unknown) and by a unit diagonal
+        # element for the others (their last unknown is 0)
+        js, ks, res, mid = basis.homological[d]
+        systems = np.zeros((len(js), n + 1, n + 1), dtype=complex)
+        systems[:, :n, :n] = (js * lam + ks * np.conj(lam))[:, None, None] * eye - A
+        systems[:, n, n] = 1.0
+        if res is not None:
+            systems[res, :n, n], systems[res, n, :n], systems[res, n, n] = q, ell, 0.0
+        right = np.zeros((len(js), n + 1, 1), dtype=complex)
+        right[:, :n, 0] = rhs[:, ks].T
+        solutions = np.linalg.solve(systems, right)[..., 0]
+        W[:, lo + ks] = solutions[:, :n].T
+        if res is not None:
+            g[lo + ks[res]] = solutions[res, n]
+        if mid is not None:
+            W[:, lo + ks[mid]] = W[:, lo + ks[mid]].real  # w_jj is real for a real field
+        W[:, lo + js] = np.conj(W[:, lo + ks])  # w_kj = conj(w_jk)
+        if tangent:
+            for t, (j, k) in enumerate(zip(js.tolist(), ks.tolist())):
+                a, sol = lo + k, solutions[t]
                 # d(M w) = d rhs: M dw = d rhs - dM w, dM = (j dlambda + k conj(dlambda)) I - dA
                 dMw = (j * dlam + k * np.conj(dlam))[:, None] * sol[:n] - dA @ sol[:n]
-                if j - k == 1:
+                if t == res:
                     top = drhs[:, :, k] - dMw - dq * sol[n]
-                    dsol = np.linalg.solve(bordered, np.concatenate([top, -(dell @ sol[:n])[:, None]], axis=1).T).T
+                    dsol = np.linalg.solve(systems[t], np.concatenate([top, -(dell @ sol[:n])[:, None]], axis=1).T).T
                     dW[:, :, a], dg[:, a] = dsol[:, :n], dsol[:, n]
                 else:
-                    dW[:, :, a] = np.linalg.solve(M, (drhs[:, :, k] - dMw).T).T
-            if j == k:
-                W[:, a] = W[:, a].real  # w_jj is real for a real field
-                if tangent:
+                    dW[:, :, a] = np.linalg.solve(systems[t, :n, :n], (drhs[:, :, k] - dMw).T).T
+                if j == k:
                     dW[:, :, a] = dW[:, :, a].real
-            W[:, lo + j] = np.conj(W[:, a])  # w_kj = conj(w_jk)
-            if tangent:
                 dW[:, :, lo + j] = np.conj(dW[:, :, a])
     resonant = [basis.index[r + 1, r] for r in range(1, (order - 1) // 2 + 1)]
     c = tuple(complex(g[a]) for a in resonant)
