@@ -31,6 +31,7 @@ and, for p1 at the Hopf point and the amplitude at a fixed alpha0, the tangent o
 
 from __future__ import annotations
 
+import cmath
 import math
 import operator
 from dataclasses import dataclass, field
@@ -148,9 +149,12 @@ class ParametricModel:
         self._entry_term = np.array(data["entry_term"], dtype=int)
         self._entry_mon = np.array(data["entry_monomial"], dtype=int)
         self._kinematics = np.array(data["kinematics"], dtype=float).reshape(-1, 2)
-        namespace = {"sin": np.sin, "cos": np.cos, "tan": np.tan, "sqrt": np.sqrt, "exp": np.exp}
-        exec(compile(data["source"], "<wingrock.model.parametric entries>", "exec"), namespace)  # noqa: S102 - our code
-        self._entries = namespace["entries"]
+        code = compile(data["source"], "<wingrock.model.parametric entries>", "exec")
+        # the entries on arrays (numpy), and on one real or complex angle in Python numbers (math, cmath)
+        self._entries, self._entries_real, self._entries_complex = (
+            _compiled(code, {name: getattr(module, name) for name in ("sin", "cos", "tan", "sqrt", "exp")})
+            for module in (np, math, cmath)
+        )
         where = {tuple(int(e) for e in m): i for i, m in enumerate(self._all_monomials)}
         unit = lambda *e: where.get(tuple(e), -1)  # noqa: E731
         self._mon = {
@@ -174,6 +178,7 @@ class ParametricModel:
         self._linear = np.array([where[tuple(int(i == j) for i in range(6))] for j in range(6)])
         self._layouts = {}
         self._linear_rows = np.searchsorted(self._keep, self._linear)  # the linear monomials in exponents
+        self._linear_key = tuple(self._linear_rows.tolist())
         self._families = {}
         self._family_layouts = {}
         self._varying = None
@@ -399,14 +404,19 @@ class ParametricModel:
         :func:`wingrock.model.linear.dutch_roll`), nan where the lateral block has no oscillatory pair (``J``: the
         Jacobian, computed when not given)."""
         J = self.jacobian(alpha0_rad, P) if J is None else J
-        if np.ndim(J) == 2:  # one matrix: its four eigenvalues chosen among in Python
-            upper = [lam for lam in np.linalg.eigvals(J[_LATERAL]).tolist() if lam.imag > 1e-9]
+        if np.ndim(J) == 2 and not np.iscomplexobj(J):  # one matrix: LAPACK's dgeev, the choice in Python
+            from scipy.linalg import lapack
+
+            wr, wi, *_, info = lapack.dgeev(J[_LATERAL], compute_vl=0, compute_vr=0)
+            if info:
+                raise np.linalg.LinAlgError("Eigenvalues did not converge")  # as numpy.linalg.eigvals says
+            upper = [complex(re, im) for re, im in zip(wr.tolist(), wi.tolist()) if im > 1e-9]
             return np.complex128(max(upper, key=lambda lam: lam.imag) if upper else complex(np.nan, 0.0))
         lam = np.linalg.eigvals(J[..., LATERAL_Y_INDEX, :][..., :, LATERAL_Y_INDEX])
         imag = np.where(lam.imag > 1e-9, lam.imag, -np.inf)
         best = np.argmax(imag, axis=-1)
         out = np.take_along_axis(lam, best[..., None], axis=-1)[..., 0]
-        return np.where(np.isfinite(np.max(imag, axis=-1)), out, np.nan + 0j)
+        return np.where(np.take_along_axis(imag, best[..., None], axis=-1)[..., 0] > -np.inf, out, np.nan + 0j)
 
     # -- derivatives --------------------------------------------------------------------------------------
 
@@ -454,6 +464,12 @@ class ParametricModel:
         return complex(lam[i]), dlam[:-1], complex(dlam[-1])
 
 
+def _compiled(code, namespace: dict):
+    """The function ``entries`` that ``code`` defines, its functions from ``namespace``."""
+    exec(code, namespace)  # noqa: S102 - our code
+    return namespace["entries"]
+
+
 def _items(indices):
     """A function giving the tuple of the items ``indices`` of a sequence (also for one or no index)."""
     indices = [int(i) for i in indices]
@@ -499,6 +515,8 @@ class Family:
         v = model._values(self.P)
         V = v["V"]
         self.b2V, self.c2V, self.gV = v["b"] / (2 * V), v["c"] / (2 * V), v["g"] / V
+        self._scalars = tuple(x.item() for x in (self.b2V, self.c2V, self.gV))  # Python numbers
+        self._real = not np.iscomplexobj(self.P)
         qS = 0.5 * v["rho"] * V**2 * v["S"]
         self._coef = self.P[model._term_param] * np.array([qS * v["b"], qS * v["c"], qS * v["b"]])[model._term_moment]
         Ixx, Iyy, Izz, Ixz = v["Ixx"], v["Iyy"], v["Izz"], v["Ixz"]
@@ -524,7 +542,9 @@ class Family:
         monomials (indices into :attr:`ParametricModel.exponents`, None: all), made once per family: the rates
         p', q', r' of row r are sum_e value_e qbar S C_e I^-1[:, moment_e] over the entries e of row r, minus
         I^-1 (omega x I omega)."""
-        key = None if monomials is None else tuple(np.atleast_1d(monomials).tolist())
+        key = (
+            monomials if monomials is None or isinstance(monomials, tuple) else tuple(np.atleast_1d(monomials).tolist())
+        )
         found = self._weights.get(key)
         if found is None:
             layout = self.model._family_layout(key)
@@ -549,18 +569,25 @@ class Family:
         layout, weights, constant = self._weighted(monomials)
         a = np.asarray(alpha0_rad)
         dtype = np.result_type(a, weights)
-        values = self.model._entries(a, self.b2V, self.c2V, self.gV)
         if a.ndim == 0:
+            x = a.item()
+            real = self._real and not isinstance(x, complex)
+            s, c = (math.sin(x), math.cos(x)) if real else (cmath.sin(x), cmath.cos(x))
+            try:
+                values = (self.model._entries_real if real else self.model._entries_complex)(x, *self._scalars)
+            except (ValueError, OverflowError):  # outside math's domain: numpy's nan and inf
+                values = self.model._entries(a, self.b2V, self.c2V, self.gV)
             out = layout.template.astype(dtype)
             out[:, 3:] = (np.array(layout.taken(values), dtype=dtype) @ weights + constant).reshape(3, -1).T
         else:
+            s, c = np.sin(a), np.cos(a)
+            values = self.model._entries(a, self.b2V, self.c2V, self.gV)
             V = np.empty((len(a), len(weights)), dtype=dtype)
             V[:, layout.varying] = np.array(layout.taken_varying(values)).T
             V[:, layout.fixed] = np.array(layout.taken_fixed(values), dtype=dtype)
             out = np.repeat(layout.template.astype(dtype)[None], len(a), axis=0)
             out[..., 3:] = np.swapaxes((V @ weights + constant).reshape(len(a), 3, -1), -1, -2)
-        s, c = np.sin(a), np.cos(a)
-        rates = {"p": s, "r": -c, "phi": self.gV * c}  # Eq. 7
+        rates = {"p": s, "r": -c, "phi": self._scalars[2] * c}  # Eq. 7
         for mon, row in layout.sideslip:
             out[..., row, 0] = rates[mon]
         return out
@@ -568,7 +595,7 @@ class Family:
     def jacobian(self, alpha0_rad) -> np.ndarray:
         """Df(0) at alpha0 (rad; a scalar or 1-D array), shape ([angles,] 6, 6): :meth:`ParametricModel.jacobian`
         of this variant."""
-        return np.swapaxes(self.coefficients(alpha0_rad, self.model._linear_rows), -1, -2)
+        return np.swapaxes(self.coefficients(alpha0_rad, self.model._linear_key), -1, -2)
 
 
 @dataclass

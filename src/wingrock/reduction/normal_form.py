@@ -276,12 +276,16 @@ def _powers_cached(key: bytes, shape: tuple, order: int) -> _Powers:
 
 
 def _critical_pair(A, omega_guess):
-    """(lambda, its right eigenvector, its left eigenvector ell (ell A = lambda ell, ell q = 1 for the right one
-    as returned), the other eigenvalues) of the reduced pair of ``A``: the complex eigenvalue of largest real part,
-    or the one nearest i ``omega_guess``. The left eigenvector is the row of V^-1 that belongs to lambda, V the
-    matrix of right eigenvectors (one solve with V^T, not a second eigenproblem); the eigenvalues are chosen among
-    in Python (a handful of them)."""
-    lam_all, V = np.linalg.eig(A)
+    """(lambda, its right eigenvector q, its left eigenvector p (p^H A = lambda p^H), the other eigenvalues) of the
+    reduced pair of ``A``: the complex eigenvalue of largest real part, or the one nearest i ``omega_guess``. One
+    call of LAPACK's dgeev for both eigenvectors (its complex ones as the real and imaginary columns of a pair),
+    the eigenvalues chosen among in Python (a handful of them)."""
+    from scipy.linalg import lapack  # here: importing the engine (e.g. for the Snakefile's plans) loads no scipy
+
+    wr, wi, vl, vr, info = lapack.dgeev(A)
+    if info:
+        raise np.linalg.LinAlgError("Eigenvalues did not converge")  # as numpy.linalg.eig says
+    lam_all = wr + 1j * wi
     values = lam_all.tolist()
     size = max(1.0, max(abs(v) for v in values))
     upper = [k for k, v in enumerate(values) if v.imag > 1e-9 * size]
@@ -293,17 +297,23 @@ def _critical_pair(A, omega_guess):
         i = max(upper, key=lambda k: values[k].real)
     else:
         i = min(upper, key=lambda k: abs(values[k] - 1j * omega_guess))
-    lam = lam_all[i]
-    unit = np.zeros(len(values), dtype=complex)
-    unit[i] = 1.0
-    try:
-        ell = np.linalg.solve(V.T, unit)
-    except np.linalg.LinAlgError:
-        raise ReductionError(
-            f"the eigenvectors of {np.round(lam_all, 6)} are not independent (a defective eigenvalue)"
-        ) from None
+    # the eigenvector of wr + i wi (wi > 0) is column i + i column i + 1 (i + 1 holds the conjugate's)
+    q, p = vr[:, i] + 1j * vr[:, i + 1], vl[:, i] + 1j * vl[:, i + 1]
     pair = min(range(len(values)), key=lambda k: abs(values[k] - values[i].conjugate()))
-    return lam, V[:, i], ell, lam_all[[k for k in range(len(values)) if k not in (i, pair)]]
+    return lam_all[i], q, p, lam_all[[k for k in range(len(values)) if k not in (i, pair)]]
+
+
+def _solve(systems, right) -> np.ndarray:
+    """The solutions (m, n) of the m systems (m, n, n) with right sides (m, n), one call of LAPACK's zgesv each
+    (for a few small systems it costs less than a batched numpy solve)."""
+    from scipy.linalg import lapack
+
+    out = np.empty_like(right)
+    for t in range(len(systems)):
+        _, _, out[t], info = lapack.zgesv(systems[t], right[t])
+        if info:
+            raise np.linalg.LinAlgError("Singular matrix")  # as numpy.linalg.solve says
+    return out
 
 
 def _check_spectrum(lam, others, order):
@@ -323,6 +333,22 @@ def _check_spectrum(lam, others, order):
                     f"{k} i omega (omega = {omega:.6g}; RESONANCE_TOLERANCE = {RESONANCE_TOLERANCE}), "
                     f"a {k}:1 ratio the single-mode reduction cannot handle"
                 )
+
+
+@cache
+def _harmonic_columns(order: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(the columns z^j zb^k with j >= k of :func:`_basis`, their degrees j + k, their harmonics j - k)."""
+    jk = np.array(_basis(order).mons)
+    cols = np.flatnonzero(jk[:, 0] >= jk[:, 1])
+    return cols, jk[cols].sum(axis=1), jk[cols, 0] - jk[cols, 1]
+
+
+def _harmonic_weights(order: int, rho: float) -> np.ndarray:
+    """H (columns, order + 1) with H[(j, k), j - k] = rho^(j + k) for j >= k: X = W H of :meth:`NormalForm.harmonics`."""
+    cols, degree, harmonic = _harmonic_columns(order)
+    H = np.zeros((_basis(order).size, order + 1))
+    H[cols, harmonic] = rho**degree
+    return H
 
 
 @lru_cache(maxsize=16)
@@ -403,10 +429,12 @@ class NormalForm:
         mu/2 + p1 u + p5 u^2 + ... = 0, with a negative slope there (stability)."""
         if not (self.mu > 0 and self.p1 < 0):
             return None
-        poly = np.polynomial.Polynomial([self.mu / 2, *self.radial])
-        roots = [u.real for u in poly.roots() if abs(u.imag) <= 1e-12 * abs(u) and u.real > 0]
+        from numpy.polynomial import polynomial  # the functions of np.polynomial.Polynomial's default domain
+
+        coef = np.array([self.mu / 2, *self.radial])
+        roots = [u.real for u in polynomial.polyroots(coef).tolist() if abs(u.imag) <= 1e-12 * abs(u) and u.real > 0]
         u = min(roots, default=None)
-        return None if u is None or poly.deriv()(u) >= 0 else float(np.sqrt(u))
+        return None if u is None or polynomial.polyval(u, polynomial.polyder(coef)) >= 0 else float(np.sqrt(u))
 
     def frequency(self, A) -> float:
         """dpsi/dt of Eq. 4 (rad/s) at amplitude A."""
@@ -414,13 +442,7 @@ class NormalForm:
 
     def harmonics(self, A) -> np.ndarray:
         """(n, order + 1) complex X_ih of the cycle of amplitude A: x_i = X_i0 + 2 Re sum_h X_ih e^{ih psi}."""
-        mons = _basis(self.order).mons
-        rho = A / self.scale
-        X = np.zeros((self.W.shape[0], self.order + 1), dtype=complex)
-        for a, (j, k) in enumerate(mons):
-            if j >= k:
-                X[:, j - k] += self.W[:, a] * rho ** (j + k)
-        return X
+        return self.W @ _harmonic_weights(self.order, A / self.scale)
 
     def orbit(self, A, samples: int = PHASE_SAMPLES, states=None) -> np.ndarray:
         """(n, samples) states over one period of the cycle of amplitude A, uniform in psi (``states``: the
@@ -513,11 +535,8 @@ class NormalFormTangent:
         dA = np.broadcast_to(np.asarray(dA, dtype=float), (m,))
         rho = A / nf.scale
         drho = dA / nf.scale - A * self.dscale / nf.scale**2
-        jk = np.array(basis.mons)
-        cols = np.flatnonzero(jk[:, 0] >= jk[:, 1])
-        D, h = jk[cols].sum(axis=1), jk[cols, 0] - jk[cols, 1]
-        H = np.zeros((basis.size, nf.order + 1))
-        H[cols, h] = rho**D
+        cols, D, h = _harmonic_columns(nf.order)
+        H = _harmonic_weights(nf.order, rho)
         dH = np.zeros((m, basis.size, nf.order + 1))
         dH[:, cols, h] = (D * rho ** np.maximum(D - 1, 0))[None, :] * drho[:, None]
         return self.dW @ H + nf.W @ dH
@@ -613,13 +632,14 @@ def _reduce(field: PolynomialField, order: int, index: int, omega_guess, dcoeffi
     n = exponents.shape[1]
     A = np.zeros((n, n))
     np.add.at(A.T, powers.linear[1], coefficients[powers.linear[0]])  # A[:, state] += its column (Df(0))
-    lam, q, ell, others = _critical_pair(A, omega_guess)
+    lam, q, p, others = _critical_pair(A, omega_guess)
     _check_spectrum(lam, others, order)
     if abs(q[index]) < 1e-12 * np.abs(q).max():
         raise ReductionError(f"state {index} does not take part in the mode {lam:.6g}")
-    scale = abs(q[index]) / (np.linalg.norm(q) * q[index])
-    q = q * scale  # |q| = 1, q_index real and positive
-    ell = ell / scale  # ell A = lambda ell, ell q = 1 (<p, q> = 1 with p = conj(ell))
+    q = q / np.linalg.norm(q)
+    q = q * abs(q[index]) / q[index]  # q_index real and positive
+    p = p / np.conj(np.vdot(p, q))  # <p, q> = 1
+    ell = np.conj(p)  # ell A = lambda ell, ell q = 1
     K = basis.size
     P = np.zeros((n + powers.rows, K), dtype=complex)
     W = P[:n]  # the first rows of P are W (a view)
@@ -692,9 +712,9 @@ def _reduce(field: PolynomialField, order: int, index: int, omega_guess, dcoeffi
         systems[:, n, n] = 1.0
         if res is not None:
             systems[res, :n, n], systems[res, n, :n], systems[res, n, n] = q, ell, 0.0
-        right = np.zeros((len(js), n + 1, 1), dtype=complex)
-        right[:, :n, 0] = rhs[:, ks].T
-        solutions = np.linalg.solve(systems, right)[..., 0]
+        right = np.zeros((len(js), n + 1), dtype=complex)
+        right[:, :n] = rhs[:, ks].T
+        solutions = _solve(systems, right)
         W[:, lo + ks] = solutions[:, :n].T
         if res is not None:
             g[lo + ks[res]] = solutions[res, n]
