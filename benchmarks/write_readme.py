@@ -121,21 +121,33 @@ def normal_form_section(path: Path, d: dict, root: Path) -> list[str]:
 
 
 def study_section(path: Path, d: dict, root: Path) -> list[str]:
-    per = d.get("per_variant_ms", {})
+    per, ref, ratio = (
+        d.get("per_variant_ms", {}),
+        d.get("reference_per_variant_ms", {}),
+        d.get("ratio_to_reference", {}),
+    )
+    against = f", against `{d['reference']}` in the same run" if d.get("reference") else ""
     lines = [
         (
             f"`bench_study.py` ({_source(path, root)}), {d.get('aircraft')}, {d.get('variants')} variants "
-            f"({d.get('rederived_variants')} re-derived), CPU time per variant:"
+            f"({d.get('rederived_variants')} re-derived), CPU time per variant{against}:"
         ),
         "",
     ]
-    lines += _table(["route", "ms per variant"], [[k.replace("_", " "), _g(v)] for k, v in per.items()])
+    lines += _table(
+        ["route", "reference (ms)", "now (ms)", "ratio"],
+        [
+            [k.replace("_", " "), _g(ref.get(k)) if k in ref else "", _g(v), _g(ratio[k]) if k in ratio else ""]
+            for k, v in per.items()
+        ],
+    )
     diff = ", ".join(f"{k} {_g(v, 2)}" for k, v in d.get("max_relative_difference", {}).items())
     lines += [
         "",
         (
             f"One-time derivation of the parametric model {_g(d.get('derive_parametric_s'), 2)} s; speed-up "
-            f"with the fifth order {_g(d.get('speedup_with_fifth_order'))}x; largest relative differences: {diff}."
+            f"with the fifth order over re-deriving {_g(d.get('speedup_with_fifth_order'))}x; largest relative "
+            f"differences to re-deriving: {diff}."
         ),
     ]
     return lines

@@ -254,3 +254,45 @@ def test_the_slope_of_delta_3_is_its_central_difference():
     central = (ensemble._delta_3(model, P, x + h)[0] - ensemble._delta_3(model, P, x - h)[0]) / (2 * h)
     np.testing.assert_allclose(slope, central, rtol=1e-6)
     assert np.all(np.abs(slope) > 1e-3 * np.abs(d3).max() / 14)  # a slope that matters
+
+
+def test_one_set_in_python_numbers_is_the_array_route():
+    """coefficients of one matrix, hurwitz and crossing_is_dutch_roll of one set of coefficients (Python numbers)
+    are those of the same inputs in a stack (array operations): the same operations in the same order, so the same
+    doubles for real input; for complex steps equal to rounding (numpy multiplies complex numbers its own way)."""
+    rng = np.random.default_rng(5)
+    A = rng.normal(size=(200, 4, 4)) + 1j * 1e-30 * rng.normal(size=(200, 4, 4))
+    a = characteristic.coefficients(A.real)
+    np.testing.assert_array_equal(np.array([characteristic.coefficients(m) for m in A.real]), a)
+    np.testing.assert_array_equal(np.array([characteristic.hurwitz(x) for x in a]).T, characteristic.hurwitz(a))
+    step = characteristic.coefficients(A)
+    one = np.array([characteristic.coefficients(m) for m in A])
+    np.testing.assert_array_equal(one.real, step.real)
+    np.testing.assert_allclose(
+        one.imag * 1e30, step.imag * 1e30, rtol=1e-12, atol=1e-12 * np.abs(step.imag).max() * 1e30
+    )
+    a = characteristic.coefficients(A.real)
+    stacked = characteristic.crossing_is_dutch_roll(a)
+    assert stacked.any() and not stacked.all()
+    np.testing.assert_array_equal([characteristic.crossing_is_dutch_roll(x) for x in a], stacked)
+
+
+def test_newton_one_bracket_at_a_time_is_the_vectorised_steps(monkeypatch):
+    """Up to _ONE_BY_ONE brackets newton runs each in Python numbers: the same roots and extras as the array steps,
+    for brackets that converge by Newton steps, that bisect (a step leaving the bracket) and that start at a root."""
+    roots = np.array([0.3, 1.7, -2.2])
+    lo, hi = np.array([0.0, 1.0, -2.2]), np.array([1.0, 3.0, -1.0])
+
+    def f(x, rows):
+        r = roots[rows]
+        value = np.tanh(4 * (x - r)) * (1 + x * x)  # steep: Newton from the regula-falsi point overshoots
+        slope = 4 / np.cosh(4 * (x - r)) ** 2 * (1 + x * x) + np.tanh(4 * (x - r)) * 2 * x
+        return value, slope, np.stack([value, x], axis=-1)
+
+    f_lo, f_hi = f(lo, np.arange(3))[0], f(hi, np.arange(3))[0]
+    one = characteristic.newton(f, lo, hi, f_lo, f_hi, 1e-12)
+    monkeypatch.setattr(characteristic, "_ONE_BY_ONE", 0)
+    together = characteristic.newton(f, lo, hi, f_lo, f_hi, 1e-12)
+    np.testing.assert_array_equal(one[0], together[0])
+    np.testing.assert_array_equal(one[1], together[1])
+    np.testing.assert_allclose(one[0], roots, atol=1e-12)

@@ -283,3 +283,29 @@ def test_tangent_refusals():
     dC[0, 0, 1] = 1.0
     with pytest.raises(nf.ReductionError, match="constant terms"):
         nf.hopf_normal_form_tangent(constant, dC)
+
+
+def test_the_critical_pair_is_scipys_eigenproblem():
+    """One dgeev call for the pair: lambda, its right and left eigenvectors (A q = lambda q, p^H A = lambda p^H) and
+    the other eigenvalues, as scipy.linalg.eig gives them, on random matrices and each choice of the pair."""
+    import scipy.linalg
+
+    rng = np.random.default_rng(6)
+    for _ in range(50):
+        A = rng.normal(size=(6, 6))
+        lam_all, vl, vr = scipy.linalg.eig(A, left=True, right=True)
+        upper = np.flatnonzero(lam_all.imag > 1e-9 * max(1.0, np.abs(lam_all).max()))
+        if not len(upper):
+            continue
+        for guess in (None, *lam_all[upper].imag):
+            lam, q, p, others = nf._critical_pair(A, guess)
+            expected = (
+                upper[np.argmax(lam_all[upper].real)]
+                if guess is None
+                else upper[np.argmin(np.abs(lam_all[upper] - 1j * guess))]
+            )
+            assert lam == pytest.approx(lam_all[expected], rel=1e-12)
+            np.testing.assert_allclose(A @ q, lam * q, atol=1e-12 * np.abs(A).max() * np.abs(q).max())
+            np.testing.assert_allclose(p.conj() @ A, lam * p.conj(), atol=1e-12 * np.abs(A).max() * np.abs(p).max())
+            rest = np.delete(lam_all, [expected, np.argmin(np.abs(lam_all - np.conj(lam_all[expected])))])
+            np.testing.assert_allclose(np.sort_complex(others), np.sort_complex(rest), rtol=1e-10, atol=1e-12)

@@ -272,3 +272,162 @@ def test_a_variant_whose_reduction_refuses_at_the_onset_is_undecided(paper, monk
         nominal.mu_per_deg,
     )
     assert got.refused == f"at the onset {nominal.onset_deg:.4f} deg: the centre manifold is singular"
+
+
+# -- the one-parameter family of one variant and the onsets by Delta_3 ------------------------------------------
+
+#: The data files whose perturbed variants the onsets are checked on, with the reading (None: the file's only one).
+VARIANT_AIRCRAFT = [(PAPER, "R1"), (PAPER, "R2")] + [(p, None) for p in sorted((ROOT / "tests" / "data").glob("*.txt"))]
+
+
+def _perturbed(model, n, seed, spread):
+    """``n`` variants of ``model``'s numbers, each number times 1 + spread * a standard normal."""
+    rng = np.random.default_rng(seed)
+    return model.nominal * (1 + spread * rng.standard_normal((n, len(model.nominal))))
+
+
+def test_the_family_is_the_coefficients_to_rounding(paper):
+    """Family (the numbers' part made once, the inverse inertia in closed form) against coefficients() (every entry
+    broadcast, np.linalg.solve of the inertia) on random numbers and angles: one angle and several, all monomials,
+    the linear ones (the Jacobian) and those of the third order, and complex steps in alpha0 and in the numbers."""
+    _, model = paper
+    rng = np.random.default_rng(11)
+    third = model._orders[3]
+    for row in _perturbed(model, 20, 11, 0.05):
+        family = parametric.Family(model, row)
+        angles = np.radians(rng.uniform(*model.validity, 4))
+        for a in (angles[0], angles):
+            ref = model.coefficients(a, row)
+            scale = np.abs(ref).max()
+            np.testing.assert_allclose(family.coefficients(a), ref, rtol=1e-13, atol=1e-15 * scale)
+            np.testing.assert_allclose(
+                family.coefficients(a, third), ref[..., third, :], rtol=1e-13, atol=1e-15 * scale
+            )
+            np.testing.assert_allclose(family.jacobian(a), model.jacobian(a, row), rtol=1e-13, atol=1e-15 * scale)
+    da, Pc = model.directions(model.nominal)
+    h = np.append(model.steps(model.nominal), parametric.COMPLEX_STEP)
+    for k in range(0, len(Pc), 5):
+        for a in (angles[1] + da[k], angles + da[k]):
+            ref, got = model.coefficients(a, Pc[k]), parametric.Family(model, Pc[k]).coefficients(a)
+            assert np.iscomplexobj(got)
+            np.testing.assert_allclose(got.real, ref.real, rtol=1e-13, atol=1e-15 * np.abs(ref.real).max())
+            derivative = ref.imag / h[k]
+            np.testing.assert_allclose(got.imag / h[k], derivative, rtol=1e-12, atol=1e-14 * np.abs(derivative).max())
+
+
+def test_a_variants_family_is_made_once_and_the_last_few_are_kept(paper):
+    _, model = paper
+    P = _perturbed(model, parametric._FAMILIES_KEPT + 1, 12, 0.01)
+    first = model.family(P[0])
+    assert model.family(P[0].copy()) is first  # the numbers, not the array, name it
+    assert model.family(P[0].astype(complex)) is not first
+    for row in P[1:]:
+        model.family(row)
+    assert model.family(P[0]) is not first  # the oldest went
+
+
+def _eigenvalue_route(model, P):
+    """The scan and crossings of the eigenvalues alone, as before the Newton refinement: Re lambda_DR of
+    ParametricModel.dutch_roll_real (coefficients(), np.linalg.eigvals) on the scan, brentq on Re lambda_DR in each
+    bracket to 1e-12 deg."""
+    from scipy.optimize import brentq
+
+    grid = np.linspace(*model.validity, regime.N_SCAN)
+    values = model.dutch_roll_real(np.radians(grid), P)
+
+    def real(a_deg):
+        return float(model.dutch_roll(math.radians(a_deg), P).real)
+
+    found = []
+    for lo, hi, fa, fb in zip(grid, grid[1:], values, values[1:]):
+        if np.isfinite(fa) and np.isfinite(fb) and (fa < 0 <= fb or fa >= 0 > fb):
+            root = brentq(real, lo, hi, xtol=1e-12, rtol=4 * np.finfo(float).eps)
+            found.append({"alpha0_deg": root, "direction": "up" if fa < 0 else "down"})
+    return grid, values, found
+
+
+@pytest.mark.parametrize("path, reading", VARIANT_AIRCRAFT, ids=lambda x: getattr(x, "stem", x))
+def test_the_onsets_are_brentqs_on_the_eigenvalues_and_the_regimes_the_same(path, reading, monkeypatch):
+    """On 40 perturbed variants of each aircraft (1 % and 4 %): the same crossings in the same directions as brentq on
+    the eigenvalue route, to 1e-9 deg, the same points without a Dutch roll and Re lambda_DR on the scan to rounding;
+    the regime and the refusal of evaluate() those of the eigenvalue route's scan and onset; d mu / d alpha0 at the
+    onset the central difference of 2 Re lambda_DR. Most crossings are decided by the polynomial (no brentq)."""
+    import scipy.optimize
+
+    model = parametric.ParametricModel.derive(aircraft.parse(path, reading), order=3)
+    brentq, by_brentq = scipy.optimize.brentq, []
+
+    def counted(f, lo, hi, **kw):
+        by_brentq.append((lo, hi))
+        return brentq(f, lo, hi, **kw)
+
+    crossings = 0
+    for spread, seed in ((0.01, 21), (0.04, 22)):
+        for P in _perturbed(model, 20, seed, spread):
+            with monkeypatch.context() as m:
+                m.setattr(scipy.optimize, "brentq", counted)
+                scan = parametric.onsets(model, P)
+            grid, values, found = _eigenvalue_route(model, P)
+            np.testing.assert_array_equal(scan.grid_deg, grid)
+            np.testing.assert_array_equal(np.isnan(scan.dutch_roll_real), np.isnan(values))
+            np.testing.assert_allclose(scan.dutch_roll_real, values, rtol=1e-8, atol=1e-13)
+            assert [c["direction"] for c in scan.crossings] == [c["direction"] for c in found]
+            for ours, theirs in zip(scan.crossings, found):
+                assert ours["alpha0_deg"] == pytest.approx(theirs["alpha0_deg"], abs=1e-9)
+            crossings += len(found)
+            v = parametric.evaluate(model, P, fifth=False, scan=scan)
+            onset = regime.first_up(found)
+            nf, why = (None, None) if onset is None else parametric.try_reduction(model, onset, P, 3)
+            expected = regime.classify(grid, values, found, found, None if nf is None else nf.p1, model.validity)
+            assert v.regime == expected["regime"]
+            assert v.refused == (None if why is None else f"at the onset {onset:.4f} deg: {why}")
+            if v.onset_deg is not None:
+                h = 1e-5
+                up, down = (model.dutch_roll(math.radians(onset + s), P).real for s in (h, -h))
+                assert v.mu_per_deg == pytest.approx(2 * (up - down) / (2 * h), rel=1e-5, abs=1e-9)
+    assert len(by_brentq) <= max(1, 0.1 * crossings)  # the polynomial decided at least nine crossings in ten
+
+
+def test_where_the_polynomial_does_not_decide_the_eigenvalues_refine_the_onsets(paper, monkeypatch):
+    """With no root of Delta_3 taken for the Dutch roll's (H4), every bracket is refined by brentq on the eigenvalues:
+    the same crossings, and d mu / d alpha0 from the polynomial at the onset with the eigenvalues' Dutch roll."""
+    from wingrock.model import characteristic
+
+    _, model = paper
+    P = _perturbed(model, 6, 15, 0.03)
+    monkeypatch.setattr(characteristic, "crossing_is_dutch_roll", lambda a: False)
+    for row in P:
+        scan = parametric.onsets(model, row)
+        _, _, found = _eigenvalue_route(model, row)
+        assert scan.mu_per_deg == [None] * len(found) and len(found) >= 1
+        for ours, theirs in zip(scan.crossings, found, strict=True):
+            assert ours == {
+                "alpha0_deg": pytest.approx(theirs["alpha0_deg"], abs=1e-9),
+                "direction": theirs["direction"],
+            }
+        v = parametric.evaluate(model, row, fifth=False, scan=scan)
+        h, onset = 1e-5, regime.first_up(found)
+        up, down = (model.dutch_roll(math.radians(onset + s), row).real for s in (h, -h))
+        assert v.mu_per_deg == pytest.approx(2 * (up - down) / (2 * h), rel=1e-5)
+
+
+def test_many_variants_scanned_at_once_are_scanned_one_at_a_time(paper):
+    _, model = paper
+    P = _perturbed(model, 4, 13, 0.03)
+    for row, scan in zip(P, parametric.onsets(model, P)):
+        one = parametric.onsets(model, row)
+        assert scan.crossings == one.crossings and scan.mu_per_deg == one.mu_per_deg
+        np.testing.assert_array_equal(scan.dutch_roll_real, one.dutch_roll_real)
+
+
+def test_the_dutch_roll_of_one_matrix_is_that_of_a_stack(paper):
+    _, model = paper
+    a = np.radians(np.linspace(*model.validity, 9))
+    J = model.jacobian(a, _perturbed(model, 1, 14, 0.02)[0])
+    J[0, 3, :] = 0.0  # a lateral block without an oscillatory pair
+    J[0, 5, :] = 0.0
+    stacked = model.dutch_roll(None, J=J)
+    for k in range(len(a)):
+        one = model.dutch_roll(None, J=J[k])
+        assert (np.isnan(one) and np.isnan(stacked[k])) or one == pytest.approx(stacked[k], rel=1e-13)
+    assert np.isnan(stacked[0])

@@ -20,7 +20,11 @@ differentiation gives the exact derivatives of the coefficients with respect to 
 On that polynomial the module evaluates what a parameter study needs: the Dutch-roll eigenvalue and the
 onset (its real part crossing zero, a Hopf point), the exact third-order p1 there (equal to the first
 Lyapunov coefficient), the regime (:func:`wingrock.paper.regime.classify`), the fifth-order limit cycle
-(:mod:`wingrock.reduction.normal_form`), and their exact derivatives with respect to every number:
+(:mod:`wingrock.reduction.normal_form`), and their exact derivatives with respect to every number. One variant
+is evaluated on its :class:`Family` (the polynomial with its numbers fixed, a function of alpha0 alone, what
+depends on the numbers computed once), and its onsets are refined as the roots of the Hurwitz determinant
+Delta_3 of the lateral characteristic polynomial (:mod:`wingrock.model.characteristic`), with the eigenvalues
+where the polynomial does not decide:
 
     d alpha0*/d P = -(d Re lambda/d P) / (d Re lambda/d alpha0)      (implicit-function theorem)
     d lambda      = v_l^H dA v_r / (v_l^H v_r)                        (eigenvalue perturbation)
@@ -50,6 +54,7 @@ __all__ = [
     "COMPLEX_STEP",
     "eq8_frequencies_squared",
     "ParametricModel",
+    "Family",
     "Onsets",
     "onsets",
     "reduction",

@@ -389,7 +389,7 @@ def _refine_hurwitz(model, P, lo, hi, coef_lo, coef_hi, decided) -> np.ndarray:
 
 
 def _refine(model, P, lo, hi, iterations: int = 60) -> np.ndarray:
-    """The root of Re lambda_DR (unmasked, as brentq's in :func:`wingrock.model.parametric.onsets`) in [lo, hi] per
+    """The root of Re lambda_DR (unmasked, as the eigenvalue route of :func:`wingrock.model.parametric.onsets`) in [lo, hi] per
     row of P, by the Illinois variant of regula falsi, vectorised over the rows."""
 
     def f(x):
