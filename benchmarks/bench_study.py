@@ -2,7 +2,7 @@
 re-deriving the variant through the Python API.
 
     python benchmarks/bench_study.py [out.json] [--aircraft data/generic_fighter.txt] [--alpha0 31]
-        [--variants 200] [--rederived 3] [--seed 0] [--reference 6ee118d] [--repeat 3]
+        [--variants 200] [--rederived 3] [--seed 0] [--reference 6ee118d] [--repeat 3] [--chunk 10]
 
 A variant is the aircraft with every number of its data file perturbed by 1 % (seeded normal). CPU time
 (``time.process_time``) per variant, the mean over the variants, the best of ``--repeat`` rounds:
@@ -17,11 +17,13 @@ A variant is the aircraft with every number of its data file perturbed by 1 % (s
 
 The two parametric routes are timed for this tree and, side by side in the same process, for the package as it
 was at the git revision ``--reference`` (``git archive`` of ``src/wingrock`` into a temporary folder, imported as
-``wingrock`` while its rounds run: the modules of the two trees are swapped in ``sys.modules``), the rounds of the
-two trees alternating. Both trees' results must agree on every variant: the same regimes and refusals, the onsets
-to ``--onset-tol`` deg, p1 and the fifth-order amplitudes to ``--rtol`` relative; and this tree's with the
-re-derived ones. The one-time derivation of the parametric model is timed too. Prints a Markdown table and writes
-JSON to ``out.json`` (default ``results/bench_study.json``).
+``wingrock`` while it runs: the modules of the two trees are swapped in ``sys.modules``), the two trees taking
+turns every ``--chunk`` variants so that both see the same drift of a shared machine. Both trees' results must
+agree on every variant: the same regimes and refusals, the onsets to ``--onset-tol`` deg, p1 and the fifth-order
+amplitudes to ``--rtol`` relative (d mu / d alpha0 is reported: the reference's is a central difference). The
+largest differences of this tree's numbers to the re-derived ones and the one-time derivation of the parametric
+model are reported too. Prints a Markdown table and writes JSON to ``out.json`` (default
+``results/bench_study.json``).
 """
 
 from __future__ import annotations
@@ -117,21 +119,30 @@ def reference_package(revision: str, folder: Path) -> dict:
     return modules
 
 
-def timed_rounds(trees: dict, P, alpha0: float, repeat: int) -> tuple[dict, dict]:
-    """{tree: {route: best CPU seconds per variant}} over ``repeat`` rounds, the trees alternating in each, and
-    {tree: {route: the variants' results}}; ``trees``: {name: (modules, model)}."""
+def timed_rounds(trees: dict, P, alpha0: float, repeat: int, chunk: int) -> tuple[dict, dict]:
+    """{tree: {route: best CPU seconds per variant}} over ``repeat`` rounds and {tree: {route: the variants'
+    results}}; ``trees``: {name: (modules, model)}. In a round the variants go by chunks of ``chunk``, each chunk
+    through every tree and route in turn, so that the trees share the machine's load as it drifts."""
     best = {tree: dict.fromkeys(ROUTES, math.inf) for tree in trees}
-    results = {tree: {} for tree in trees}
+    results = {tree: {route: [] for route in ROUTES} for tree in trees}
     for _ in range(repeat):
-        for tree, (modules, model) in trees.items():
-            with using(modules):
-                evaluate = sys.modules["wingrock.model.parametric"].evaluate
-                for route, kw in ROUTES.items():
-                    kw = {"limit_cycle_deg": alpha0, **kw}
-                    t = time.process_time()
-                    out = [evaluate(model, row, **kw) for row in P]
-                    best[tree][route] = min(best[tree][route], (time.process_time() - t) / len(P))
-                    results[tree][route] = [v.to_dict() for v in out]
+        spent = {tree: dict.fromkeys(ROUTES, 0.0) for tree in trees}
+        found = {tree: {route: [] for route in ROUTES} for tree in trees}
+        for start in range(0, len(P), chunk):
+            rows = P[start : start + chunk]
+            for tree, (modules, model) in trees.items():
+                with using(modules):
+                    evaluate = sys.modules["wingrock.model.parametric"].evaluate
+                    for route, kw in ROUTES.items():
+                        kw = {"limit_cycle_deg": alpha0, **kw}
+                        t = time.process_time()
+                        out = [evaluate(model, row, **kw) for row in rows]
+                        spent[tree][route] += time.process_time() - t
+                        found[tree][route] += [v.to_dict() for v in out]
+        for tree in trees:
+            for route in ROUTES:
+                best[tree][route] = min(best[tree][route], spent[tree][route] / len(P))
+        results = found
     return best, results
 
 
@@ -164,6 +175,7 @@ def main(argv=None):
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--reference", default=REFERENCE, help="git revision of the package to compare with")
     parser.add_argument("--repeat", type=int, default=3, help="rounds of both trees, the best of each kept")
+    parser.add_argument("--chunk", type=int, default=10, help="variants timed at a time, the trees alternating")
     parser.add_argument("--onset-tol", type=float, default=1e-9, help="largest onset difference allowed (deg)")
     parser.add_argument("--rtol", type=float, default=1e-10, help="largest relative difference allowed otherwise")
     args = parser.parse_args(argv)
@@ -182,7 +194,7 @@ def main(argv=None):
                 sys.modules["wingrock.inputs.aircraft"].parse(args.aircraft)
             )
         trees = {"reference": (theirs, their_model), "now": (_ours(), model)}
-        best, results = timed_rounds(trees, P, args.alpha0, args.repeat)
+        best, results = timed_rounds(trees, P, args.alpha0, args.repeat, args.chunk)
 
     t = time.process_time()
     slow = [rederived(with_numbers(ac, dict(zip(model.names, row))), args.alpha0) for row in P[: args.rederived]]
@@ -197,6 +209,7 @@ def main(argv=None):
         "rederived_variants": args.rederived,
         "reference": args.reference,
         "repeat": args.repeat,
+        "chunk": args.chunk,
         "clock": "time.process_time",
         "derive_parametric_s": derive_s,
         "per_variant_ms": {

@@ -187,7 +187,7 @@ class ParametricModel:
         self._families = {}
         self._family_layouts = {}
         self._varying = None
-        # the monomials of each order (indices into exponents) and the linear ones among them
+        # the monomials up to each order (indices into exponents)
         self._orders = {k: np.flatnonzero(self.exponents.sum(axis=1) <= k) for k in range(1, self.order + 1)}
 
     @classmethod
