@@ -779,7 +779,8 @@ def evaluate(
     """Onset, regime, p1 at the onset and (``fifth``) the fifth-order limit cycle at ``limit_cycle_deg``
     for the numbers ``P`` (default: nominal). The regime is :func:`wingrock.paper.regime.classify`'s on the scan
     (``scan``: :func:`onsets` of ``P``, computed when not given), with mu = 2 Re lambda_DR (the exact
-    theory's) and the exact p1."""
+    theory's) and the exact p1; d mu / d alpha0 at the onset is exact too, by implicit differentiation of the
+    characteristic polynomial (:func:`_mu_per_deg`: the scan's where its refinement gave it)."""
     from wingrock.paper import regime
 
     P = model.nominal if P is None else np.asarray(P, dtype=float)

@@ -12,8 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
-#: Points of the scan that brackets sign changes before brentq refines them (wingrock.model.linear.crossings, the
-#: parameter studies' onsets).
+#: Points of the scan that brackets sign changes before they are refined (by brentq in
+#: wingrock.model.linear.crossings; the parameter studies' onsets as roots of the Hurwitz determinant Delta_3, by
+#: brentq where the characteristic polynomial does not decide).
 N_SCAN = 81
 
 __all__ = ["REGIMES", "N_SCAN", "first_up", "runs", "longest_run", "classify"]
