@@ -14,8 +14,9 @@ import math
 
 import numpy as np
 
-#: Points of the scan that brackets sign changes before brentq refines them (wingrock.model.linear.crossings, the
-#: parameter studies' onsets).
+#: Points of the scan that brackets sign changes before they are refined (by brentq in
+#: wingrock.model.linear.crossings; the parameter studies' onsets as roots of the Hurwitz determinant Delta_3, by
+#: brentq where the characteristic polynomial does not decide).
 N_SCAN = 81
 
 __all__ = ["ROOTS", "frequency", "REGIMES", "N_SCAN", "first_up", "runs", "longest_run", "classify"]

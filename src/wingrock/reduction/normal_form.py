@@ -169,13 +169,16 @@ class _Basis:
     ``ia, ib, starts = products[d]``: ia and ib run over the pairs of columns whose degrees add up
     to d, sorted by the column k of the degree-d block they fall into, and starts[k] is the first
     pair of column k (a convolution of the blocks' coefficients as a segment sum: no BLAS call,
-    whose threads would cost more CPU than the small products need).
+    whose threads would cost more CPU than the small products need). ``homological[d]`` is (j, k,
+    the position of the resonant j - k = 1 or None, that of j = k or None) of the w_jk with j >= k
+    that Eq. 3 solves for at degree d, j descending.
     """
 
     mons: tuple
     index: dict
     start: tuple
     products: dict
+    homological: dict
 
     @property
     def size(self) -> int:
@@ -198,7 +201,14 @@ def _basis(order: int) -> _Basis:
         by_column = np.argsort(kc, kind="stable")
         starts = np.searchsorted(np.asarray(kc)[by_column], np.arange(d + 1))
         products[d] = (np.array(ia)[by_column], np.array(ib)[by_column], starts)
-    return _Basis(mons, {m: i for i, m in enumerate(mons)}, start, products)
+    homological = {}
+    for d in range(2, order + 1):
+        js = np.arange(d, (d + 1) // 2 - 1, -1)
+        ks = d - js
+        res = np.flatnonzero(js - ks == 1)
+        mid = np.flatnonzero(js == ks)
+        homological[d] = (js, ks, int(res[0]) if len(res) else None, int(mid[0]) if len(mid) else None)
+    return _Basis(mons, {m: i for i, m in enumerate(mons)}, start, products, homological)
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,7 +218,8 @@ class _Powers:
     Rows 0..n-1 are W itself; row n + r is W_factor[r] times row lower[r], the rows sorted by
     degree, ``active[d]`` of them of degree <= d. Term t of N is ``coefficients[terms[t]]`` times
     row ``term_rows[t]`` (the field's monomials of degree 2..order; higher ones vanish in the
-    truncation).
+    truncation). ``constant`` are the field's monomials of degree 0, ``linear`` (rows, states) its
+    linear ones and the state of each (:func:`_linear_terms`).
     """
 
     rows: int
@@ -217,6 +228,8 @@ class _Powers:
     active: tuple
     terms: np.ndarray
     term_rows: np.ndarray
+    constant: np.ndarray
+    linear: tuple
 
 
 def _powers(exponents, order: int) -> _Powers:
@@ -257,25 +270,50 @@ def _powers_cached(key: bytes, shape: tuple, order: int) -> _Powers:
         tuple(int(np.sum(degree <= d)) for d in range(order + 1)),
         np.asarray(terms, dtype=int),
         renumber(np.asarray(term_rows, dtype=int)) if terms else np.zeros(0, dtype=int),
+        np.flatnonzero(exponents.sum(axis=1) == 0),
+        _linear_terms(exponents),
     )
 
 
 def _critical_pair(A, omega_guess):
-    import scipy.linalg  # here: importing the engine (e.g. for the Snakefile's plans) loads no scipy
+    """(lambda, its right eigenvector q, its left eigenvector p (p^H A = lambda p^H), the other eigenvalues) of the
+    reduced pair of ``A``: the complex eigenvalue of largest real part, or the one nearest i ``omega_guess``. One
+    call of LAPACK's dgeev for both eigenvectors (its complex ones as the real and imaginary columns of a pair),
+    the eigenvalues chosen among in Python (a handful of them)."""
+    from scipy.linalg import lapack  # here: importing the engine (e.g. for the Snakefile's plans) loads no scipy
 
-    lam_all, vl, vr = scipy.linalg.eig(A, left=True, right=True)
-    upper = np.where(lam_all.imag > 1e-9 * max(1.0, np.abs(lam_all).max()))[0]
-    if len(upper) == 0:
+    wr, wi, vl, vr, info = lapack.dgeev(A)
+    if info:
+        raise np.linalg.LinAlgError("Eigenvalues did not converge")  # as numpy.linalg.eig says
+    lam_all = wr + 1j * wi
+    values = lam_all.tolist()
+    size = max(1.0, max(abs(v) for v in values))
+    upper = [k for k, v in enumerate(values) if v.imag > 1e-9 * size]
+    if not upper:
         raise ReductionError(
             f"no oscillatory eigenvalue pair (eigenvalues {np.round(lam_all, 6)}): a Hopf reduction needs one"
         )
     if omega_guess is None:
-        i = upper[np.argmax(lam_all[upper].real)]
+        i = max(upper, key=lambda k: values[k].real)
     else:
-        i = upper[np.argmin(np.abs(lam_all[upper] - 1j * omega_guess))]
-    lam = lam_all[i]
-    others = np.delete(lam_all, [i, int(np.argmin(np.abs(lam_all - np.conj(lam))))])
-    return lam, vr[:, i], vl[:, i], others
+        i = min(upper, key=lambda k: abs(values[k] - 1j * omega_guess))
+    # the eigenvector of wr + i wi (wi > 0) is column i + i column i + 1 (i + 1 holds the conjugate's)
+    q, p = vr[:, i] + 1j * vr[:, i + 1], vl[:, i] + 1j * vl[:, i + 1]
+    pair = min(range(len(values)), key=lambda k: abs(values[k] - values[i].conjugate()))
+    return lam_all[i], q, p, lam_all[[k for k in range(len(values)) if k not in (i, pair)]]
+
+
+def _solve(systems, right) -> np.ndarray:
+    """The solutions (m, n) of the m systems (m, n, n) with right sides (m, n), one call of LAPACK's zgesv each
+    (for a few small systems it costs less than a batched numpy solve)."""
+    from scipy.linalg import lapack
+
+    out = np.empty_like(right)
+    for t in range(len(systems)):
+        _, _, out[t], info = lapack.zgesv(systems[t], right[t])
+        if info:
+            raise np.linalg.LinAlgError("Singular matrix")  # as numpy.linalg.solve says
+    return out
 
 
 def _check_spectrum(lam, others, order):
@@ -287,7 +325,7 @@ def _check_spectrum(lam, others, order):
             "the invariant manifold is not two-dimensional and attracting"
         )
     for k in range(1, order + 1):
-        for lam_m in others:
+        for lam_m in others.tolist():
             gap = abs(complex(lam_m.real, abs(lam_m.imag)) - 1j * k * omega)
             if gap < RESONANCE_TOLERANCE * omega:
                 raise ReductionError(
@@ -295,6 +333,22 @@ def _check_spectrum(lam, others, order):
                     f"{k} i omega (omega = {omega:.6g}; RESONANCE_TOLERANCE = {RESONANCE_TOLERANCE}), "
                     f"a {k}:1 ratio the single-mode reduction cannot handle"
                 )
+
+
+@cache
+def _harmonic_columns(order: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(the columns z^j zb^k with j >= k of :func:`_basis`, their degrees j + k, their harmonics j - k)."""
+    jk = np.array(_basis(order).mons)
+    cols = np.flatnonzero(jk[:, 0] >= jk[:, 1])
+    return cols, jk[cols].sum(axis=1), jk[cols, 0] - jk[cols, 1]
+
+
+def _harmonic_weights(order: int, rho: float) -> np.ndarray:
+    """H (columns, order + 1) with H[(j, k), j - k] = rho^(j + k) for j >= k: X = W H of :meth:`NormalForm.harmonics`."""
+    cols, degree, harmonic = _harmonic_columns(order)
+    H = np.zeros((_basis(order).size, order + 1))
+    H[cols, harmonic] = rho**degree
+    return H
 
 
 @lru_cache(maxsize=16)
@@ -375,10 +429,12 @@ class NormalForm:
         mu/2 + p1 u + p5 u^2 + ... = 0, with a negative slope there (stability)."""
         if not (self.mu > 0 and self.p1 < 0):
             return None
-        poly = np.polynomial.Polynomial([self.mu / 2, *self.radial])
-        roots = [u.real for u in poly.roots() if abs(u.imag) <= 1e-12 * abs(u) and u.real > 0]
+        from numpy.polynomial import polynomial  # the functions of np.polynomial.Polynomial's default domain
+
+        coef = np.array([self.mu / 2, *self.radial])
+        roots = [u.real for u in polynomial.polyroots(coef).tolist() if abs(u.imag) <= 1e-12 * abs(u) and u.real > 0]
         u = min(roots, default=None)
-        return None if u is None or poly.deriv()(u) >= 0 else float(np.sqrt(u))
+        return None if u is None or polynomial.polyval(u, polynomial.polyder(coef)) >= 0 else float(np.sqrt(u))
 
     def frequency(self, A) -> float:
         """dpsi/dt of Eq. 4 (rad/s) at amplitude A."""
@@ -386,13 +442,7 @@ class NormalForm:
 
     def harmonics(self, A) -> np.ndarray:
         """(n, order + 1) complex X_ih of the cycle of amplitude A: x_i = X_i0 + 2 Re sum_h X_ih e^{ih psi}."""
-        mons = _basis(self.order).mons
-        rho = A / self.scale
-        X = np.zeros((self.W.shape[0], self.order + 1), dtype=complex)
-        for a, (j, k) in enumerate(mons):
-            if j >= k:
-                X[:, j - k] += self.W[:, a] * rho ** (j + k)
-        return X
+        return self.W @ _harmonic_weights(self.order, A / self.scale)
 
     def orbit(self, A, samples: int = PHASE_SAMPLES, states=None) -> np.ndarray:
         """(n, samples) states over one period of the cycle of amplitude A, uniform in psi (``states``: the
@@ -485,11 +535,8 @@ class NormalFormTangent:
         dA = np.broadcast_to(np.asarray(dA, dtype=float), (m,))
         rho = A / nf.scale
         drho = dA / nf.scale - A * self.dscale / nf.scale**2
-        jk = np.array(basis.mons)
-        cols = np.flatnonzero(jk[:, 0] >= jk[:, 1])
-        D, h = jk[cols].sum(axis=1), jk[cols, 0] - jk[cols, 1]
-        H = np.zeros((basis.size, nf.order + 1))
-        H[cols, h] = rho**D
+        cols, D, h = _harmonic_columns(nf.order)
+        H = _harmonic_weights(nf.order, rho)
         dH = np.zeros((m, basis.size, nf.order + 1))
         dH[:, cols, h] = (D * rho ** np.maximum(D - 1, 0))[None, :] * drho[:, None]
         return self.dW @ H + nf.W @ dH
@@ -579,10 +626,12 @@ def _reduce(field: PolynomialField, order: int, index: int, omega_guess, dcoeffi
     basis = _basis(order)
     exponents = np.asarray(field.exponents)
     coefficients = np.asarray(field.coefficients, dtype=float)
-    degree = exponents.sum(axis=1)
-    if np.any(coefficients[degree == 0]):
+    powers = _powers(exponents, order)
+    if len(powers.constant) and np.any(coefficients[powers.constant]):
         raise ReductionError("the origin is not an equilibrium (constant terms in the vector field)")
-    A = field.jacobian()
+    n = exponents.shape[1]
+    A = np.zeros((n, n))
+    np.add.at(A.T, powers.linear[1], coefficients[powers.linear[0]])  # A[:, state] += its column (Df(0))
     lam, q, p, others = _critical_pair(A, omega_guess)
     _check_spectrum(lam, others, order)
     if abs(q[index]) < 1e-12 * np.abs(q).max():
@@ -591,8 +640,7 @@ def _reduce(field: PolynomialField, order: int, index: int, omega_guess, dcoeffi
     q = q * abs(q[index]) / q[index]  # q_index real and positive
     p = p / np.conj(np.vdot(p, q))  # <p, q> = 1
     ell = np.conj(p)  # ell A = lambda ell, ell q = 1
-    n, K = len(q), basis.size
-    powers = _powers(exponents, order)
+    K = basis.size
     P = np.zeros((n + powers.rows, K), dtype=complex)
     W = P[:n]  # the first rows of P are W (a view)
     W[:, basis.index[1, 0]], W[:, basis.index[0, 1]] = q, np.conj(q)
@@ -610,14 +658,14 @@ def _reduce(field: PolynomialField, order: int, index: int, omega_guess, dcoeffi
                 f"dcoefficients must have the shape (m, {coefficients.shape[0]}, "
                 f"{coefficients.shape[1]}) (m parameters), not {dcoef.shape}"
             )
-        if np.any(dcoef[:, degree == 0]):
+        if np.any(dcoef[:, powers.constant]):
             raise ReductionError(
                 "the constant terms have non-zero derivatives: the equilibrium leaves "
                 "the origin, which the tangent of the reduction does not follow"
             )
         m = dcoef.shape[0]
         dA = np.zeros((m, n, n))
-        for r, col in zip(*_linear_terms(exponents)):
+        for r, col in zip(*powers.linear):
             dA[:, :, col] += dcoef[:, r, :]
         dlam, dq, dell = _eigen_tangent(A, lam, q, ell, index, dA)
         dP = np.zeros((m, n + powers.rows, K), dtype=complex)
@@ -655,32 +703,37 @@ def _reduce(field: PolynomialField, order: int, index: int, omega_guess, dcoeffi
                 dgr = dg[:, a_r, None, None]
                 drhs[:, :, r : r + e + 1] -= dpart[..., :-1] * jz * g[a_r] + wz * dgr
                 drhs[:, :, r + 1 : r + e + 2] -= dpart[..., 1:] * kzb * np.conj(g[a_r]) + wzb * np.conj(dgr)
-        for j in range(d, (d + 1) // 2 - 1, -1):
-            k = d - j
-            a = lo + k
-            M = (j * lam + k * np.conj(lam)) * eye - A
-            if j - k == 1:
-                bordered = np.block([[M, q[:, None]], [ell[None, :], np.zeros((1, 1))]])
-                sol = np.linalg.solve(bordered, np.append(rhs[:, k], 0))
-                W[:, a], g[a] = sol[:n], sol[n]
-            else:
-                sol = np.linalg.solve(M, rhs[:, k])
-                W[:, a] = sol
-            if tangent:
+        # Eq. 3 for every w_jk of degree d (j >= k) at once: the systems M w = rhs, M = (j lambda + k conj(lambda))
+        # I - A, bordered by (q, ell) for the resonant j - k = 1 (g_jk its last unknown) and by a unit diagonal
+        # element for the others (their last unknown is 0)
+        js, ks, res, mid = basis.homological[d]
+        systems = np.zeros((len(js), n + 1, n + 1), dtype=complex)
+        systems[:, :n, :n] = (js * lam + ks * np.conj(lam))[:, None, None] * eye - A
+        systems[:, n, n] = 1.0
+        if res is not None:
+            systems[res, :n, n], systems[res, n, :n], systems[res, n, n] = q, ell, 0.0
+        right = np.zeros((len(js), n + 1), dtype=complex)
+        right[:, :n] = rhs[:, ks].T
+        solutions = _solve(systems, right)
+        W[:, lo + ks] = solutions[:, :n].T
+        if res is not None:
+            g[lo + ks[res]] = solutions[res, n]
+        if mid is not None:
+            W[:, lo + ks[mid]] = W[:, lo + ks[mid]].real  # w_jj is real for a real field
+        W[:, lo + js] = np.conj(W[:, lo + ks])  # w_kj = conj(w_jk)
+        if tangent:
+            for t, (j, k) in enumerate(zip(js.tolist(), ks.tolist())):
+                a, sol = lo + k, solutions[t]
                 # d(M w) = d rhs: M dw = d rhs - dM w, dM = (j dlambda + k conj(dlambda)) I - dA
                 dMw = (j * dlam + k * np.conj(dlam))[:, None] * sol[:n] - dA @ sol[:n]
-                if j - k == 1:
+                if t == res:
                     top = drhs[:, :, k] - dMw - dq * sol[n]
-                    dsol = np.linalg.solve(bordered, np.concatenate([top, -(dell @ sol[:n])[:, None]], axis=1).T).T
+                    dsol = np.linalg.solve(systems[t], np.concatenate([top, -(dell @ sol[:n])[:, None]], axis=1).T).T
                     dW[:, :, a], dg[:, a] = dsol[:, :n], dsol[:, n]
                 else:
-                    dW[:, :, a] = np.linalg.solve(M, (drhs[:, :, k] - dMw).T).T
-            if j == k:
-                W[:, a] = W[:, a].real  # w_jj is real for a real field
-                if tangent:
+                    dW[:, :, a] = np.linalg.solve(systems[t, :n, :n], (drhs[:, :, k] - dMw).T).T
+                if j == k:
                     dW[:, :, a] = dW[:, :, a].real
-            W[:, lo + j] = np.conj(W[:, a])  # w_kj = conj(w_jk)
-            if tangent:
                 dW[:, :, lo + j] = np.conj(dW[:, :, a])
     resonant = [basis.index[r + 1, r] for r in range(1, (order - 1) // 2 + 1)]
     c = tuple(complex(g[a]) for a in resonant)
