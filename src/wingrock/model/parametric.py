@@ -79,6 +79,20 @@ _LATERAL = np.ix_(LATERAL_Y_INDEX, LATERAL_Y_INDEX)
 _GYRO = ((0, "pq"), (0, "qr"), (1, "pr"), (1, "rr"), (1, "pp"), (2, "pq"), (2, "qr"))
 
 
+def _gyroscopic(Ixx, Iyy, Izz, Ixz) -> dict:
+    """The coefficients of omega x I omega, I = [[Ixx, 0, -Ixz], [0, Iyy, 0], [-Ixz, 0, Izz]], by monomial and row
+    of (L, M, N) (the keys of :data:`_GYRO` joined: "pq0" is the coefficient of p q in the rolling moment's)."""
+    return {
+        "pq0": -Ixz,
+        "qr0": Izz - Iyy,
+        "pr1": Ixx - Izz,
+        "rr1": -Ixz,
+        "pp1": Ixz,
+        "pq2": Iyy - Ixx,
+        "qr2": Ixz,
+    }
+
+
 def _compositions(total: int, parts: int):
     """Exponent tuples of ``parts`` non-negative integers adding up to ``total``, lexicographically descending."""
     if parts == 1:
@@ -353,16 +367,7 @@ class ParametricModel:
         coef = P[..., self._term_param] * factor[..., self._term_moment]  # (..., terms)
         moments = ((coef[..., self._entry_term[take]] * values) @ scatter).reshape(batch + (3, len(rows)))
         Ixx, Iyy, Izz, Ixz = v["Ixx"], v["Iyy"], v["Izz"], v["Ixz"]
-        # omega x I omega, I = [[Ixx, 0, -Ixz], [0, Iyy, 0], [-Ixz, 0, Izz]]
-        inertia_terms = {
-            "pq0": -Ixz,
-            "qr0": Izz - Iyy,
-            "pr1": Ixx - Izz,
-            "rr1": -Ixz,
-            "pp1": Ixz,
-            "pq2": Iyy - Ixx,
-            "qr2": Ixz,
-        }
+        inertia_terms = _gyroscopic(Ixx, Iyy, Izz, Ixz)
         for row, at, mon in gyro:
             moments[..., row, at] -= inertia_terms[f"{mon}{row}"]
         zero = np.zeros_like(Ixx)
@@ -531,15 +536,7 @@ class Family:
         self._inverse_inertia = np.array(
             [[Izz / det, zero, Ixz / det], [zero, 1 / Iyy, zero], [Ixz / det, zero, Ixx / det]]
         )
-        self._gyro = {
-            "pq0": -Ixz,
-            "qr0": Izz - Iyy,
-            "pr1": Ixx - Izz,
-            "rr1": -Ixz,
-            "pp1": Ixz,
-            "pq2": Iyy - Ixx,
-            "qr2": Ixz,
-        }
+        self._gyro = _gyroscopic(Ixx, Iyy, Izz, Ixz)
         self._weights = {}
 
     def _weighted(self, monomials):
