@@ -23,7 +23,7 @@ def test_readings_share_terms_and_differ_where_the_note_says():
     a0, beta, betadot, p, alpha = sp.symbols("a0 beta betadot p alpha")
     syms = {s: sp.Symbol(s) for s in aircraft.SYMBOLS}
     cl1, cl2 = r1.moment_expr("C_l", syms), r2.moment_expr("C_l", syms)
-    # R1: Cl_p = -0.40 + 0.63 a0 + 0.79 a0^2 - 0.975 a0^3 (appendix-reading.md, linear consequences)
+    # R1: Cl_p = -0.40 + 0.63 a0 + 0.79 a0^2 - 0.975 a0^3 (docs/readings.md, "The four kinds of evidence")
     assert sp.expand(cl1.diff(p).subs({beta: 0, alpha: 0, sp.Symbol("r"): 0})) == sp.expand(
         sp.Rational("-0.40")
         + sp.Rational("0.63") * a0
