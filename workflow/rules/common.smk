@@ -150,6 +150,27 @@ ENSEMBLE_FIGURES = {
 }
 
 
+@functools.cache
+def ensemble_counts():
+    """(linear classes of the declared ensemble, jobs that scan them, jobs that evaluate its members), all 0
+    without candidates. Counted when a target needs them, so that planning another target (``-n``,
+    ``--unlock``) neither imports the ensemble's numerics nor reads the candidates."""
+    from wingrock.inputs.aircraft import candidates
+    from wingrock.studies.ensemble import Ensemble
+
+    cands = candidates(config["aircraft"])
+    if cands is None:
+        return 0, 0, 0
+    classes = Ensemble(cands).n_classes
+    return classes, chunk_count(classes, config["ensemble"]["chunk_classes"]), config["ensemble"]["member_chunks"]
+
+
+def ensemble_chunks(kind):
+    """The chunk files of the scan (``kind`` "scan", .csv) or of the members' evaluation ("members", .json)."""
+    count, ext = {"scan": (1, "csv"), "members": (2, "json")}[kind]
+    return lambda w: expand(f"{ENS}/{kind}/chunk_{{chunk}}.{ext}", chunk=range(ensemble_counts()[count]))
+
+
 def notebook_parameters(name, extra):
     """The papermill parameters of figure notebook ``name`` (workflow/rules/notebooks.smk): its output paths,
     the reading and each extra parameter of FIGURE_NOTEBOOKS, functions of the wildcards evaluated."""
