@@ -11,10 +11,9 @@ holds the same numbers, with every reading and the verdicts.
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
-from wingrock.files import markdown_table
+from wingrock.files import markdown_table, read_json
 from wingrock.inputs.angles import angle_key
 
 __all__ = ["BEGIN", "END", "table", "section", "rewrite", "main"]
@@ -159,7 +158,7 @@ def main(argv=None) -> None:
     parser.add_argument("summary", type=Path, help="a build's summary.json")
     parser.add_argument("readme", type=Path, help="the file whose marked section is rewritten")
     args = parser.parse_args(argv)
-    summary = json.loads(args.summary.read_text())
+    summary = read_json(args.summary)
     args.readme.write_text(rewrite(args.readme.read_text(), summary))
 
 
